@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(Delassus VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Dependencies, all from Debian 12 (see docs/dependencies.md for why each is here).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
+# PETSc's pkg-config file lacks the MPI include path.
+find_package(MPI REQUIRED COMPONENTS C)
+# The Open MPI flavour of HDF5, the one PETSc itself links; never the serial one.
+pkg_check_modules(HDF5_OPENMPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_library(delassus_warnings INTERFACE)
+target_compile_options(delassus_warnings INTERFACE -Wall -Wextra)
+
+# laws/: per-contact interaction laws; Eigen only, nothing of PETSc or bodies.
+file(GLOB DELASSUS_LAW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/laws/*.cpp)
+add_library(delassus_laws STATIC ${DELASSUS_LAW_SOURCES})
+target_include_directories(delassus_laws PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(delassus_laws PUBLIC Eigen3::Eigen PRIVATE delassus_warnings)
+
+# solvers/: contact problems, files, the common error and the strategies.
+file(GLOB DELASSUS_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/solvers/*.cpp)
+add_library(delassus_solvers STATIC ${DELASSUS_SOLVER_SOURCES})
+target_link_libraries(delassus_solvers
+  PUBLIC delassus_laws PkgConfig::PETSC MPI::MPI_C PkgConfig::HDF5_OPENMPI
+  PRIVATE delassus_warnings)
+
+# assembly/: bodies, contacts and the explicit Delassus matrix.
+file(GLOB DELASSUS_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assembly/*.cpp)
+add_library(delassus_assembly STATIC ${DELASSUS_ASSEMBLY_SOURCES})
+target_link_libraries(delassus_assembly PUBLIC delassus_solvers PRIVATE delassus_warnings)
+
+# problems/: scenes and commands; they wire the other folders together.
+file(GLOB DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/*.cpp)
+list(FILTER DELASSUS_PROBLEM_SOURCES EXCLUDE REGEX ".*/delassus_main\\.cpp$")
+add_library(delassus_problems STATIC ${DELASSUS_PROBLEM_SOURCES})
+target_link_libraries(delassus_problems PUBLIC delassus_assembly PRIVATE delassus_warnings)
+
+add_executable(delassus problems/delassus_main.cpp)
+target_link_libraries(delassus PRIVATE delassus_problems delassus_warnings)
+set_target_properties(delassus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+// PLACEHOLDER until the first assembly file lands.

@@ -1,0 +1,43 @@
+#pragma once
+// fclib HDF5 files of local friction-contact problems (the format of fclib 3 and Siconos):
+//   /fclib_local/spacedim, /fclib_local/W/{m,n,nz,nzmax,p,i,x}, /fclib_local/vectors/{q,mu},
+//   /fclib_local/info/{title,description,math_info}, /solution/{r,u},
+//   /guesses/number_of_guesses and /guesses/<k>/{r,u} for k = 1..number_of_guesses.
+// W kinds by nz: −2 CSR (p: m+1 row pointers, i: columns), −1 CSC (p: n+1 column pointers,
+// i: rows), nz ≥ 0 triplet with i = rows and p = columns (fclib.h's comment says otherwise and
+// is wrong). Global problems (/fclib_global) are recognised and refused with a clear error.
+
+#include "solvers/contact_problem.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace delassus {
+
+// One (r, u) pair, each of length m = dimension · contacts.
+struct FclibSolution {
+  std::vector<double> impulse;   // r
+  std::vector<double> velocity;  // u
+};
+
+enum class FclibMatrixFormat { csr, csc, triplet };
+
+// Reads the local problem in `path`. Throws Error naming the file and the defect: missing or
+// unreadable file, not an fclib file, a global problem, sizes that do not agree, indices out
+// of range, non-finite values, μ < 0.
+ContactProblem read_fclib_problem(const std::string& path);
+
+// /solution of `path`, if the file has one (sizes checked against the problem in the file).
+std::optional<FclibSolution> read_fclib_solution(const std::string& path);
+
+// /guesses of `path` in file order (empty if there are none).
+std::vector<FclibSolution> read_fclib_guesses(const std::string& path);
+
+// Writes `problem` (and `solution`, if given) as a new fclib local file at `path`. The file is
+// written under a temporary name and renamed at the end, so a failure leaves no half file.
+void write_fclib_problem(const std::string& path, const ContactProblem& problem,
+                         const FclibSolution* solution = nullptr,
+                         FclibMatrixFormat format = FclibMatrixFormat::csr);
+
+}  // namespace delassus
