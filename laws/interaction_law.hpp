@@ -30,9 +30,9 @@ struct LocalSolveResult {
 //   z ≥ 0,  w = C u + D z ≥ 0,  zᵀw = 0,   with the impulse r = P z.
 // With u = W r + q this gives the global LCP  M = C W P + D,  q_lcp = C q  (block by block).
 struct LcpForm {
-  Eigen::MatrixXd impulse_from_unknowns;    // P: dimension × unknowns
-  Eigen::MatrixXd slack_from_velocity;      // C: unknowns × dimension
-  Eigen::MatrixXd slack_from_unknowns;      // D: unknowns × unknowns
+  Eigen::MatrixXd impulse_from_unknowns;  // P: dimension × unknowns
+  Eigen::MatrixXd slack_from_velocity;    // C: unknowns × dimension
+  Eigen::MatrixXd slack_from_unknowns;    // D: unknowns × unknowns
   int unknowns() const { return static_cast<int>(slack_from_unknowns.rows()); }
 };
 
@@ -61,12 +61,13 @@ class InteractionLaw {
     do_natural_map_residual(impulse, velocity, mu, residual);
   }
 
-  // Alart–Curnier residual φ(r, u) with positive weights ρ (one per component) and an element
-  // of its generalized Jacobian, dφ = A dr + B du (A, B row-major dimension × dimension).
+  // Alart–Curnier residual φ(r, u) with positive weights ρ = (ρ_n, ρ_t) and an element of its
+  // generalized Jacobian, dφ = A dr + B du (A, B row-major dimension × dimension).
   //   φ_n = r_n − P_{ℝ+}(r_n − ρ_n u_n),  φ_t = r_t − P_{D(μ P_{ℝ+}(r_n − ρ_n u_n))}(r_t − ρ_t u_t)
+  // `rho` has `dimension()` entries, but the tangential components share one weight: only
+  // rho[0] and rho[1] are read (distinct ρ_t1 ≠ ρ_t2 would make φ = 0 a different friction law).
   void alart_curnier(const double* impulse, const double* velocity, double mu, const double* rho,
-                     double* residual, double* jacobian_impulse,
-                     double* jacobian_velocity) const {
+                     double* residual, double* jacobian_impulse, double* jacobian_velocity) const {
     do_alart_curnier(impulse, velocity, mu, rho, residual, jacobian_impulse, jacobian_velocity);
   }
 
@@ -76,9 +77,8 @@ class InteractionLaw {
  protected:
   explicit InteractionLaw(int dimension);
 
-  virtual LocalSolveResult do_solve_local(const double* delassus_block,
-                                          const double* free_velocity, double mu,
-                                          double* impulse) const = 0;
+  virtual LocalSolveResult do_solve_local(const double* delassus_block, const double* free_velocity,
+                                          double mu, double* impulse) const = 0;
   virtual void do_natural_map_residual(const double* impulse, const double* velocity, double mu,
                                        double* residual) const = 0;
   virtual void do_alart_curnier(const double* impulse, const double* velocity, double mu,

@@ -1,2 +1,57 @@
+// The `delassus` program: a PETSc application with subcommands.
+//   delassus solve -problem FILE [-solution OUT.hdf5] [solver options]
+//   delassus demo  [options]
+// Errors print one line "delassus: error: …" and exit with status 1; a solve that does not
+// converge exits with status 2.
+
+#include "problems/commands.hpp"
+#include "solvers/error.hpp"
+
+#include <petscsys.h>
+
 #include <cstdio>
-int main() { std::puts("delassus"); return 0; }
+#include <cstring>
+#include <exception>
+#include <string>
+
+namespace {
+
+const char usage[] =
+    "usage: delassus <command> [options]\n"
+    "commands:\n"
+    "  solve -problem FILE [-solution OUT.hdf5] [-cs_type TYPE -cs_tol TOL ...]\n"
+    "        solve an fclib contact problem and print a summary line\n"
+    "  demo  [-demo_discs N ...] [-cs_... options]\n"
+    "        generate a 2D disc packing under load and compare solver strategies\n"
+    "Every command takes PETSc options (-options_file FILE, -help, -log_view).\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') {
+    std::fputs(usage, argc < 2 ? stderr : stdout);
+    return argc < 2 || (std::strcmp(argv[1], "-help") != 0 && std::strcmp(argv[1], "-h") != 0);
+  }
+  const std::string command = argv[1];
+  // PETSc sees the arguments after the command name.
+  int petsc_argc = argc - 1;
+  char** petsc_argv = argv + 1;
+  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, usage) != 0) return 1;
+  // Errors come back to us as codes; we print one line instead of PETSc's traceback.
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  int status = 1;
+  try {
+    if (command == "solve")
+      status = delassus::run_solve_command();
+    else if (command == "demo")
+      status = delassus::run_demo_command();
+    else
+      throw delassus::Error("unknown command '" + command + "'; known: solve, demo");
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "delassus: error: %s\n", error.what());
+    status = 1;
+  }
+  PetscPopErrorHandler();
+  PetscFinalize();
+  return status;
+}

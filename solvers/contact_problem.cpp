@@ -48,7 +48,8 @@ ContactProblem::ContactProblem(int dimension, OwnedMat delassus, OwnedVec free_v
       free_velocity_(std::move(free_velocity)),
       friction_(std::move(friction)) {
   if (dimension != 2 && dimension != 3)
-    throw Error("contact dimension " + std::to_string(dimension) + " is not allowed; must be 2 or 3");
+    throw Error("contact dimension " + std::to_string(dimension) +
+                " is not allowed; must be 2 or 3");
   if (!delassus_ || !free_velocity_) throw Error("contact problem needs both W and q");
   PetscInt rows = 0, columns = 0, length = 0, block = 0;
   DELASSUS_PETSC(MatGetSize(delassus_, &rows, &columns));

@@ -21,9 +21,9 @@ class Error : public std::runtime_error {
 }  // namespace delassus
 
 // Calls a PETSc function; a non-zero error code becomes a delassus::Error.
-#define DELASSUS_PETSC(expression)                                          \
-  do {                                                                      \
-    const PetscErrorCode delassus_petsc_code_ = (expression);               \
-    if (delassus_petsc_code_ != 0)                                          \
-      ::delassus::throw_petsc_error(delassus_petsc_code_, #expression);     \
+#define DELASSUS_PETSC(expression)                                      \
+  do {                                                                  \
+    const PetscErrorCode delassus_petsc_code_ = (expression);           \
+    if (delassus_petsc_code_ != 0)                                      \
+      ::delassus::throw_petsc_error(delassus_petsc_code_, #expression); \
   } while (false)

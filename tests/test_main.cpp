@@ -1,7 +1,7 @@
 // Catch2 runner that brings PETSc up once for every test and down at the end.
 #define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
 #include <petscsys.h>
+#include <catch2/catch.hpp>
 
 int main(int argc, char* argv[]) {
   if (PetscInitializeNoArguments() != 0) return 1;

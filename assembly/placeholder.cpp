@@ -1,1 +1,0 @@
-// PLACEHOLDER until the first assembly file lands.

@@ -1,1 +1,0 @@
-// PLACEHOLDER until the first problems file lands.

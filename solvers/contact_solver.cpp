@@ -1,0 +1,236 @@
+#include "solvers/contact_solver.hpp"
+
+#include "solvers/error.hpp"
+#include "solvers/strategy_registry.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace delassus {
+
+namespace {
+
+// Logging events shown by -log_view.
+struct LogEvents {
+  PetscLogEvent solve = 0;
+  PetscLogEvent check = 0;
+  LogEvents() {
+    PetscClassId class_id = 0;
+    DELASSUS_PETSC(PetscClassIdRegister("Contact Solver", &class_id));
+    DELASSUS_PETSC(PetscLogEventRegister("CSSolve", class_id, &solve));
+    DELASSUS_PETSC(PetscLogEventRegister("CSCommonError", class_id, &check));
+  }
+};
+
+const LogEvents& log_events() {
+  static const LogEvents events;
+  return events;
+}
+
+std::string format_value(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+}  // namespace
+
+ContactSolver::ContactSolver() : strategy_(create_strategy(type_)) {
+  strategy_->set_options_prefix(prefix_ + "cs_");
+}
+
+void ContactSolver::set_options_prefix(const std::string& prefix) {
+  prefix_ = prefix;
+  strategy_->set_options_prefix(prefix_ + "cs_");
+}
+
+void ContactSolver::set_type(const std::string& type) {
+  if (type == type_ && strategy_) return;
+  strategy_ = create_strategy(type, "-" + prefix_ + "cs_type");
+  strategy_->set_options_prefix(prefix_ + "cs_");
+  type_ = type;
+}
+
+void ContactSolver::set_strategy(std::unique_ptr<SolverStrategy> strategy) {
+  if (!strategy) throw Error("ContactSolver::set_strategy: no strategy given");
+  strategy_ = std::move(strategy);
+  strategy_->set_options_prefix(prefix_ + "cs_");
+  type_ = std::string(strategy_->type());
+}
+
+void ContactSolver::set_tolerance(double tolerance) {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance))
+    throw Error("option -" + prefix_ + "cs_tol: value " + format_value(tolerance) +
+                " is not allowed; must be a finite number > 0");
+  tolerance_ = tolerance;
+}
+
+void ContactSolver::set_max_iterations(int max_iterations) {
+  if (max_iterations < 1)
+    throw Error("option -" + prefix_ + "cs_max_it: value " + std::to_string(max_iterations) +
+                " is not allowed; must be an integer >= 1");
+  max_iterations_ = max_iterations;
+}
+
+void ContactSolver::set_max_time(double seconds) {
+  if (!(seconds > 0.0))
+    throw Error("option -" + prefix_ + "cs_max_time: value " + format_value(seconds) +
+                " is not allowed; must be > 0 (seconds)");
+  max_seconds_ = seconds;
+}
+
+PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
+  PetscFunctionBeginUser;
+  char type_name[256];
+  std::snprintf(type_name, sizeof type_name, "%s", type_.c_str());
+  PetscBool type_set = PETSC_FALSE, flag = PETSC_FALSE;
+  PetscReal tolerance = tolerance_;
+  PetscInt max_iterations = max_iterations_;
+  PetscReal max_seconds = max_seconds_;
+  PetscBool monitor = monitor_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscBool reason = converged_reason_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscBool view = view_after_solve_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscBool nonzero = initial_guess_nonzero_ ? PETSC_TRUE : PETSC_FALSE;
+
+  std::string types_list;
+  for (const auto& registration : registered_strategies())
+    types_list += std::string(types_list.empty() ? "" : ", ") + registration.type;
+  const std::string type_help = "Contact solver strategy (one of: " + types_list + ")";
+
+  PetscOptionsBegin(PETSC_COMM_WORLD, prefix_.empty() ? nullptr : prefix_.c_str(),
+                    "Contact solver (cs) options", "ContactSolver");
+  PetscCall(PetscOptionsString("-cs_type", type_help.c_str(), "ContactSolver::set_type", type_name,
+                               type_name, sizeof type_name, &type_set));
+  PetscCall(PetscOptionsReal("-cs_tol", "Tolerance on the common error", "ContactSolver", tolerance,
+                             &tolerance, &flag));
+  PetscCall(PetscOptionsInt("-cs_max_it", "Maximum number of iterations", "ContactSolver",
+                            max_iterations, &max_iterations, &flag));
+  PetscCall(PetscOptionsReal("-cs_max_time", "Wall-clock budget of one solve, seconds",
+                             "ContactSolver", max_seconds, &max_seconds, &flag));
+  PetscCall(PetscOptionsBool("-cs_monitor", "Print the common error at each check", "ContactSolver",
+                             monitor, &monitor, &flag));
+  PetscCall(PetscOptionsBool("-cs_converged_reason", "Print why the solve stopped", "ContactSolver",
+                             reason, &reason, &flag));
+  PetscCall(PetscOptionsBool("-cs_view", "View the solver after each solve", "ContactSolver", view,
+                             &view, &flag));
+  PetscCall(PetscOptionsBool("-cs_initial_guess_nonzero",
+                             "Start from the given impulse (warm start) instead of zero",
+                             "ContactSolver", nonzero, &nonzero, &flag));
+  *list_all_strategies = PetscOptionsObject->printhelp == PETSC_TRUE;
+  PetscOptionsEnd();
+
+  // Validated here, in C++, after the options block is closed.
+  type_ = type_name;
+  tolerance_ = tolerance;
+  max_iterations_ = static_cast<int>(max_iterations);
+  max_seconds_ = max_seconds;
+  monitor_ = monitor;
+  converged_reason_ = reason;
+  view_after_solve_ = view;
+  initial_guess_nonzero_ = nonzero;
+  PetscFunctionReturn(0);
+}
+
+void ContactSolver::set_from_options() {
+  const std::string previous_type = type_;
+  bool list_all = false;
+  DELASSUS_PETSC(read_options(&list_all));
+  const std::string chosen = type_;
+  type_ = previous_type;
+  set_type(chosen);
+  set_tolerance(tolerance_);
+  set_max_iterations(max_iterations_);
+  set_max_time(max_seconds_);
+
+  // The strategy's own options; with -help every registered strategy's, so all are listed.
+  auto read_strategy = [this](SolverStrategy& strategy) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    const std::string title =
+        "Contact solver strategy " + std::string(strategy.type()) + " options";
+    PetscOptionsBegin(PETSC_COMM_WORLD, prefix_.empty() ? nullptr : prefix_.c_str(), title.c_str(),
+                      "ContactSolver");
+    PetscCall(strategy.set_from_options(PetscOptionsObject));
+    PetscOptionsEnd();
+    PetscFunctionReturn(0);
+  };
+  DELASSUS_PETSC(read_strategy(*strategy_));
+  strategy_->check_options();
+  if (list_all) {
+    for (const auto& registration : registered_strategies()) {
+      if (type_ == registration.type) continue;
+      auto other = registration.create();
+      other->set_options_prefix(prefix_ + "cs_");
+      DELASSUS_PETSC(read_strategy(*other));
+    }
+  }
+}
+
+SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
+  PetscInt length = 0;
+  DELASSUS_PETSC(VecGetSize(impulse, &length));
+  if (length != problem.size())
+    throw Error("impulse vector has length " + std::to_string(length) + "; the problem has " +
+                std::to_string(problem.size()) + " unknowns");
+  if (!initial_guess_nonzero_) DELASSUS_PETSC(VecSet(impulse, 0.0));
+
+  DELASSUS_PETSC(PetscLogEventBegin(log_events().solve, 0, 0, 0, 0));
+  std::function<void(int, double)> monitor;
+  if (monitor_)
+    monitor = [](int iteration, double error) {
+      PetscPrintf(PETSC_COMM_WORLD, "%6d CS common error %.6e\n", iteration, error);
+    };
+  SolveContext context(problem, tolerance_, max_iterations_, max_seconds_, monitor);
+  const StrategyOutcome outcome = strategy_->solve(problem, impulse, context);
+
+  SolveSummary summary;
+  summary.strategy = type_;
+  summary.tolerance = tolerance_;
+  summary.iterations = outcome.iterations;
+  summary.message = outcome.message;
+  DELASSUS_PETSC(PetscLogEventBegin(log_events().check, 0, 0, 0, 0));
+  OwnedVec velocity = create_impulse_vector(problem);
+  const ErrorBreakdown final_error = common_error(problem, impulse, velocity);
+  DELASSUS_PETSC(PetscLogEventEnd(log_events().check, 0, 0, 0, 0));
+  summary.seconds = context.seconds();
+  summary.error = final_error.error;
+  summary.history = context.history();
+
+  // The framework's verdict: only the common error decides.
+  if (!final_error.finite) {
+    summary.reason = ConvergedReason::diverged_nan;
+    if (summary.message.empty()) summary.message = "the iterate holds NaN or Inf";
+  } else if (summary.error <= tolerance_) {
+    summary.reason = ConvergedReason::converged_error_tol;
+  } else if (is_converged(outcome.reason)) {
+    summary.reason = ConvergedReason::diverged_false_success;
+    summary.message = "strategy " + type_ + " reported convergence but the common error " +
+                      format_value(summary.error) + " is above the tolerance " +
+                      format_value(tolerance_);
+  } else {
+    summary.reason = outcome.reason;
+  }
+  DELASSUS_PETSC(PetscLogEventEnd(log_events().solve, 0, 0, 0, 0));
+
+  if (converged_reason_) {
+    PetscPrintf(PETSC_COMM_WORLD, "Contact solve %s %s iterations %d error %.6e%s%s\n",
+                summary.converged() ? "converged due to" : "did not converge due to",
+                std::string(to_string(summary.reason)).c_str(), summary.iterations, summary.error,
+                summary.message.empty() ? "" : ": ", summary.message.c_str());
+  }
+  if (view_after_solve_) view(PETSC_VIEWER_STDOUT_WORLD);
+  return summary;
+}
+
+void ContactSolver::view(PetscViewer viewer) const {
+  PetscViewerASCIIPrintf(viewer, "ContactSolver Object: (%s) type %s\n", prefix_.c_str(),
+                         type_.c_str());
+  PetscViewerASCIIPushTab(viewer);
+  PetscViewerASCIIPrintf(viewer, "tolerance on the common error %g, maximum iterations %d\n",
+                         tolerance_, max_iterations_);
+  PetscViewerASCIIPrintf(viewer, "initial guess %s\n",
+                         initial_guess_nonzero_ ? "nonzero (warm start)" : "zero");
+  strategy_->view(viewer);
+  PetscViewerASCIIPopTab(viewer);
+}
+
+}  // namespace delassus

@@ -1,0 +1,64 @@
+#pragma once
+// The contact solver object, PETSc style (KSP/SNES): create, set the type and options
+// (-cs_type, -cs_tol, -cs_max_it, -cs_monitor, -cs_converged_reason, -cs_view,
+// -cs_initial_guess_nonzero, and the strategy's own -cs_<type>_… options), solve, view.
+//
+// A solve is reported converged only when the common error (solvers/common_error.hpp), computed
+// here after the strategy has stopped, is ≤ the tolerance — whatever the strategy claimed.
+
+#include "solvers/solver_strategy.hpp"
+
+#include <memory>
+#include <string>
+
+namespace delassus {
+
+class ContactSolver {
+ public:
+  ContactSolver();
+
+  // Prepended to every option name, as PETSc's *SetOptionsPrefix: "fb_" gives -fb_cs_tol.
+  void set_options_prefix(const std::string& prefix);
+  const std::string& options_prefix() const { return prefix_; }
+
+  void set_type(const std::string& type);
+  // A strategy that is not registered (a user's own, or a test's), as PETSc's shell types.
+  void set_strategy(std::unique_ptr<SolverStrategy> strategy);
+  const std::string& type() const { return type_; }
+  void set_tolerance(double tolerance);
+  void set_max_iterations(int max_iterations);
+  // Wall-clock budget of one solve in seconds (default: none).
+  void set_max_time(double seconds);
+  void set_initial_guess_nonzero(bool nonzero) { initial_guess_nonzero_ = nonzero; }
+  void set_monitor(bool monitor) { monitor_ = monitor; }
+  double tolerance() const { return tolerance_; }
+  int max_iterations() const { return max_iterations_; }
+  double max_time() const { return max_seconds_; }
+
+  // Reads the options database; with -help, lists the options of every registered strategy.
+  // Throws Error naming the option, the value and what is allowed.
+  void set_from_options();
+
+  // Solves `problem`. `impulse` (length m): the start value if the initial guess is nonzero
+  // (else zeroed first); on return the last iterate, a solution only if summary.usable().
+  SolveSummary solve(const ContactProblem& problem, Vec impulse);
+
+  void view(PetscViewer viewer) const;
+  SolverStrategy& strategy() { return *strategy_; }
+
+ private:
+  PetscErrorCode read_options(bool* list_all_strategies);
+
+  std::string prefix_;
+  std::string type_ = "nsgs";
+  double tolerance_ = 1e-8;
+  int max_iterations_ = 10000;
+  double max_seconds_ = 1e300;
+  bool monitor_ = false;
+  bool converged_reason_ = false;
+  bool view_after_solve_ = false;
+  bool initial_guess_nonzero_ = false;
+  std::unique_ptr<SolverStrategy> strategy_;
+};
+
+}  // namespace delassus

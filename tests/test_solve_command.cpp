@@ -1,0 +1,198 @@
+// `delassus solve` as a user runs it: the summary line, the exit codes, the solution file, and
+// one-line errors naming the culprit for bad input.
+
+#include "problem_builders.hpp"
+#include "shared_data.hpp"
+#include "solvers/common_error.hpp"
+#include "solvers/fclib_file.hpp"
+
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+using namespace delassus;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CommandResult {
+  int status;
+  std::string output;  // stdout and stderr together
+};
+
+CommandResult run_cli(const std::string& arguments) {
+  const std::string command = std::string(DELASSUS_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int raw = pclose(pipe);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, output};
+}
+
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+fs::path scratch_directory() {
+  const fs::path directory = fs::temp_directory_path() / "delassus-test-solve-command";
+  fs::create_directories(directory);
+  return directory;
+}
+
+// A valid 2D problem of three contacts written with our writer.
+fs::path write_small_problem(const std::string& name) {
+  Eigen::MatrixXd w = Eigen::MatrixXd::Identity(6, 6) * 2.0;
+  w(0, 2) = w(2, 0) = 0.5;
+  Eigen::VectorXd q(6);
+  q << -1.0, 0.2, -0.5, -0.3, 0.4, 0.0;
+  ContactProblem problem = testing::dense_problem(2, w, q, {0.3, 0.3, 0.3});
+  const fs::path path = scratch_directory() / name;
+  write_fclib_problem(path.string(), problem);
+  return path;
+}
+
+// Replaces a double dataset of an existing file with `values` (possibly of another length).
+void replace_dataset(const fs::path& file, const char* name, const std::vector<double>& values) {
+  const hid_t handle = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(handle >= 0);
+  REQUIRE(H5Ldelete(handle, name, H5P_DEFAULT) >= 0);
+  const hsize_t size = values.size();
+  const hid_t space = H5Screate_simple(1, &size, nullptr);
+  const hid_t dataset =
+      H5Dcreate2(handle, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  REQUIRE(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0);
+  H5Dclose(dataset);
+  H5Sclose(space);
+  H5Fclose(handle);
+}
+
+}  // namespace
+
+TEST_CASE("solve prints one summary line and exits 0 on convergence", "[cli]") {
+  const fs::path problem = write_small_problem("small.hdf5");
+  const CommandResult result = run_cli("solve -problem " + problem.string() + " -cs_tol 1e-12");
+  INFO(result.output);
+  CHECK(result.status == 0);
+  CHECK(count_lines(result.output) == 1);
+  CHECK_THAT(result.output, Catch::StartsWith("contacts=3 dim=2 nnz=8 solver=nsgs "
+                                              "reason=CONVERGED_ERROR_TOL iterations="));
+  CHECK_THAT(result.output, Catch::Contains(" time_s=") && Catch::Contains(" error="));
+}
+
+TEST_CASE("a solve that does not converge exits non-zero and writes no solution", "[cli]") {
+  const fs::path problem = write_small_problem("budget.hdf5");
+  const fs::path solution = scratch_directory() / "budget-solution.hdf5";
+  fs::remove(solution);
+  const CommandResult result =
+      run_cli("solve -problem " + problem.string() + " -cs_tol 1e-15 -cs_max_it 1 -solution " +
+              solution.string());
+  INFO(result.output);
+  CHECK(result.status == 2);
+  CHECK_THAT(result.output, Catch::Contains("reason=DIVERGED_MAX_IT"));
+  CHECK_THAT(result.output, Catch::Contains("no solution file written"));
+  CHECK_FALSE(fs::exists(solution));
+}
+
+TEST_CASE("a written solution scores its error when recomputed from the file alone", "[cli]") {
+  for (const char* file : {"fclib/LMGC_100_PR_PerioBox-i00361-60-03000.hdf5",
+                           "fclib/fc2d_granularflowonwall_00667_00000.hdf5"}) {
+    CAPTURE(file);
+    const auto path = testing::shared_data_file(file);
+    if (!path) continue;
+    const fs::path solution = scratch_directory() / "solution.hdf5";
+    fs::remove(solution);
+    const CommandResult result =
+        run_cli("solve -problem " + *path + " -cs_tol 1e-9 -cs_max_it 100000 -solution " +
+                solution.string());
+    INFO(result.output);
+    REQUIRE(result.status == 0);
+    ContactProblem reloaded = read_fclib_problem(solution.string());
+    const auto stored = read_fclib_solution(solution.string());
+    REQUIRE(stored.has_value());
+    OwnedVec impulse = testing::vector_from(
+        Eigen::Map<const Eigen::VectorXd>(stored->impulse.data(), stored->impulse.size()),
+        reloaded.dimension());
+    OwnedVec velocity = create_impulse_vector(reloaded);
+    CHECK(common_error(reloaded, impulse, velocity).error <= 1e-9);
+    // The stored u is W r + q.
+    const Eigen::VectorXd u = testing::values_of(velocity);
+    const Eigen::Map<const Eigen::VectorXd> stored_u(stored->velocity.data(),
+                                                     stored->velocity.size());
+    CHECK((u - stored_u).norm() <= 1e-12 * std::max(1.0, u.norm()));
+  }
+}
+
+TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
+  struct Case {
+    std::string arguments;
+    std::string expected;
+  };
+  const fs::path directory = scratch_directory();
+  std::vector<Case> cases;
+  cases.push_back({"solve -problem " + (directory / "absent.hdf5").string(), "absent.hdf5"});
+  cases.push_back({"solve", "-problem"});
+  cases.push_back({"solve -problem " + write_small_problem("t.hdf5").string() + " -cs_type foo",
+                   "unknown strategy 'foo'"});
+  cases.push_back(
+      {"solve -problem " + write_small_problem("t.hdf5").string() + " -cs_tol -1", "-cs_tol"});
+  {
+    const fs::path not_fclib = directory / "not-fclib.hdf5";
+    const hid_t handle = H5Fcreate(not_fclib.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Gclose(H5Gcreate2(handle, "something_else", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Fclose(handle);
+    cases.push_back({"solve -problem " + not_fclib.string(), "not an fclib file"});
+  }
+  {
+    const fs::path nan_q = write_small_problem("nan-q.hdf5");
+    replace_dataset(nan_q, "/fclib_local/vectors/q",
+                    {-1.0, std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, 0});
+    cases.push_back({"solve -problem " + nan_q.string(), "q"});
+  }
+  {
+    const fs::path nan_w = write_small_problem("nan-w.hdf5");
+    std::vector<double> x(8, 1.0);
+    x[3] = std::numeric_limits<double>::infinity();
+    replace_dataset(nan_w, "/fclib_local/W/x", x);
+    cases.push_back({"solve -problem " + nan_w.string(), "W"});
+  }
+  {
+    const fs::path short_q = write_small_problem("short-q.hdf5");
+    replace_dataset(short_q, "/fclib_local/vectors/q", {-1.0, 0.0, 0.0});
+    cases.push_back({"solve -problem " + short_q.string(), "q"});
+  }
+  {
+    const fs::path negative_mu = write_small_problem("negative-mu.hdf5");
+    replace_dataset(negative_mu, "/fclib_local/vectors/mu", {0.3, -0.1, 0.3});
+    cases.push_back({"solve -problem " + negative_mu.string(), "mu"});
+  }
+  if (const auto global = testing::shared_data_file("fclib/Box_Stacks-i0122-82-5.hdf5"))
+    cases.push_back({"solve -problem " + *global, "global problems are not supported yet"});
+
+  for (const Case& test : cases) {
+    CAPTURE(test.arguments);
+    const CommandResult result = run_cli(test.arguments);
+    INFO(result.output);
+    CHECK(result.status == 1);
+    CHECK(count_lines(result.output) == 1);
+    CHECK_THAT(result.output,
+               Catch::StartsWith("delassus: error: ") && Catch::Contains(test.expected));
+  }
+}
+
+TEST_CASE("solve with -help lists the options of every strategy", "[cli]") {
+  const CommandResult result = run_cli("solve -help");
+  INFO(result.output);
+  CHECK(result.status == 0);
+  for (const char* option :
+       {"-cs_type", "-cs_tol", "-cs_max_it", "-cs_monitor", "-cs_converged_reason", "-cs_view",
+        "-cs_nsgs_omega", "-cs_nsgs_ordering", "-cs_nsgs_seed", "-cs_eg_rho", "-problem"})
+    CHECK_THAT(result.output, Catch::Contains(option));
+}
