@@ -9,4 +9,7 @@ target_compile_definitions(delassus_tests PRIVATE
   DELASSUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DELASSUS_CLI="$<TARGET_FILE:delassus>")
 add_dependencies(delassus_tests delassus)
-catch_discover_tests(delassus_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# A test that finds no ../shared/data prints "SKIPPED:" (tests/shared_data.hpp); CTest then
+# reports it as skipped rather than passed.
+catch_discover_tests(delassus_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
