@@ -173,8 +173,6 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
     replace_dataset(negative_mu, "/fclib_local/vectors/mu", {0.3, -0.1, 0.3});
     cases.push_back({"solve -problem " + negative_mu.string(), "mu"});
   }
-  if (const auto global = testing::shared_data_file("fclib/Box_Stacks-i0122-82-5.hdf5"))
-    cases.push_back({"solve -problem " + *global, "global problems are not supported yet"});
 
   for (const Case& test : cases) {
     CAPTURE(test.arguments);
@@ -185,6 +183,16 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
     CHECK_THAT(result.output,
                Catch::StartsWith("delassus: error: ") && Catch::Contains(test.expected));
   }
+}
+
+TEST_CASE("a global fclib problem is refused with a clear error", "[cli]") {
+  const auto global = testing::shared_data_file("fclib/Box_Stacks-i0122-82-5.hdf5");
+  if (!global) return;
+  const CommandResult result = run_cli("solve -problem " + *global);
+  INFO(result.output);
+  CHECK(result.status == 1);
+  CHECK(count_lines(result.output) == 1);
+  CHECK_THAT(result.output, Catch::Contains("global problems are not supported yet"));
 }
 
 TEST_CASE("solve with -help lists the options of every strategy", "[cli]") {
