@@ -20,6 +20,10 @@ using RowMajorMap = Eigen::Map<Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>;
 // error of u_t by μ (measured: the error of exact branches grows as ≈ 1.5 ε μ for large μ).
 constexpr double kTolerance = 1e-12;
 
+// The closed-form fast path is taken when det W ≥ this × (|W_nn W_tt| + |W_nt W_tn|), i.e. for
+// blocks conditioned to about 1e6 or better.
+constexpr double kFastPathConditioning = 1e-6;
+
 struct Candidate {
   Vector impulse = Vector::Zero();
   double error = 0.0;
@@ -101,6 +105,33 @@ LocalSolveResult SignoriniCoulomb2D::do_solve_local(const double* delassus_block
   if (q(0) >= 0.0) {
     r.setZero();
     return {true, ContactStatus::separated, 0};
+  }
+  // Fast path, the common case in NSGS (a well-conditioned block, a branch strictly inside its
+  // conditions): stick and slide by Cramer's rule and their exact sign conditions, with no
+  // residual check — stick has u = W r + q = 0 and slide u_n = 0 by construction, to rounding
+  // of order cond(W) ε with cond(W) ≤ 1/kFastPathConditioning. Anything borderline (a branch
+  // boundary, a nearly singular block) falls through to the guarded path below. Profiled on the
+  // demo packing, this path takes the local solve from 85 % of an NSGS sweep to a small share.
+  const double determinant = w(0, 0) * w(1, 1) - w(0, 1) * w(1, 0);
+  const double determinant_scale = std::abs(w(0, 0) * w(1, 1)) + std::abs(w(0, 1) * w(1, 0));
+  if (determinant > kFastPathConditioning * determinant_scale) {
+    const double stick_normal = (-q(0) * w(1, 1) + q(1) * w(0, 1)) / determinant;
+    const double stick_tangential = (q(0) * w(1, 0) - q(1) * w(0, 0)) / determinant;
+    if (stick_normal > 0.0 && std::abs(stick_tangential) < mu * stick_normal) {
+      r << stick_normal, stick_tangential;
+      return {true, ContactStatus::sticking, 0};
+    }
+    for (const double sigma : {1.0, -1.0}) {
+      const double denominator = w(0, 0) - sigma * mu * w(0, 1);
+      if (!(denominator > kFastPathConditioning * std::abs(w(0, 0)))) continue;
+      const double normal = -q(0) / denominator;
+      const double tangential = -sigma * mu * normal;
+      const double tangential_velocity = w(1, 0) * normal + w(1, 1) * tangential + q(1);
+      if (normal > 0.0 && sigma * tangential_velocity > 0.0) {
+        r << normal, tangential;
+        return {true, ContactStatus::sliding, 0};
+      }
+    }
   }
   const double tolerance = kTolerance * (1.0 + mu);
   const auto accept = [&](const Vector& candidate) {

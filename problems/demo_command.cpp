@@ -101,7 +101,7 @@ int run_demo_command() {
     // and bounds the time, so the main job stays short; -cs_tol / -cs_max_time override.
     solver->set_tolerance(1e-5);
     solver->set_max_iterations(1000000);
-    solver->set_max_time(15.0);
+    solver->set_max_time(10.0);
     solver->set_from_options();
     solvers.push_back(std::move(solver));
   }
