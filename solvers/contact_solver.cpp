@@ -222,11 +222,16 @@ SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
 }
 
 void ContactSolver::view(PetscViewer viewer) const {
-  PetscViewerASCIIPrintf(viewer, "ContactSolver Object: (%s) type %s\n", prefix_.c_str(),
-                         type_.c_str());
+  if (prefix_.empty())
+    PetscViewerASCIIPrintf(viewer, "ContactSolver Object: type %s\n", type_.c_str());
+  else
+    PetscViewerASCIIPrintf(viewer, "ContactSolver Object: (%s) type %s\n", prefix_.c_str(),
+                           type_.c_str());
   PetscViewerASCIIPushTab(viewer);
   PetscViewerASCIIPrintf(viewer, "tolerance on the common error %g, maximum iterations %d\n",
                          tolerance_, max_iterations_);
+  if (max_seconds_ < 1e300)
+    PetscViewerASCIIPrintf(viewer, "time budget %g s\n", max_seconds_);
   PetscViewerASCIIPrintf(viewer, "initial guess %s\n",
                          initial_guess_nonzero_ ? "nonzero (warm start)" : "zero");
   strategy_->view(viewer);

@@ -74,7 +74,7 @@ class NsgsStrategy final : public SolverStrategy {
 
   void view(PetscViewer viewer) const override {
     PetscViewerASCIIPrintf(viewer,
-                           "NSGS: omega %g, ordering %s (seed %lld), common error every %d "
+                           "NSGS: omega %.6g, ordering %s (seed %lld), common error every %d "
                            "sweeps, increment test %s\n",
                            omega_, ordering_names[static_cast<int>(ordering_)],
                            static_cast<long long>(seed_), error_every_,
