@@ -171,16 +171,51 @@ SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
   if (length != problem.size())
     throw Error("impulse vector has length " + std::to_string(length) + "; the problem has " +
                 std::to_string(problem.size()) + " unknowns");
-  if (!initial_guess_nonzero_) DELASSUS_PETSC(VecSet(impulse, 0.0));
+  OwnedVec velocity = create_impulse_vector(problem);
+  const auto error_of = [&](Vec r) {
+    const ErrorBreakdown error = common_error(problem, r, velocity);
+    return FinalError{error.error, error.finite};
+  };
+  return run(impulse, error_of,
+             [&](SolveContext& context) { return strategy_->solve(problem, impulse, context); });
+}
 
+SolveSummary ContactSolver::solve_lcp(const LcpProblem& problem, Vec unknowns) {
+  if (!strategy_->solves_lcp()) {
+    std::string able;
+    for (const auto& registration : registered_strategies())
+      if (registration.create()->solves_lcp())
+        able += (able.empty() ? "" : ", ") + std::string(registration.type);
+    throw Error("option -" + prefix_ + "cs_type: strategy " + type_ +
+                " cannot solve an LCP; strategies that can: " + (able.empty() ? "none" : able));
+  }
+  PetscInt length = 0;
+  DELASSUS_PETSC(VecGetSize(unknowns, &length));
+  if (length != problem.size())
+    throw Error("LCP unknown vector has length " + std::to_string(length) + "; the LCP has " +
+                std::to_string(problem.size()));
+  OwnedVec slack = create_lcp_vector(problem);
+  const auto error_of = [&](Vec z) {
+    const LcpErrorBreakdown error = lcp_error(problem, z, slack);
+    return FinalError{error.error, error.finite};
+  };
+  return run(unknowns, error_of, [&](SolveContext& context) {
+    return strategy_->solve_lcp(problem, unknowns, context);
+  });
+}
+
+SolveSummary ContactSolver::run(Vec iterate, const std::function<FinalError(Vec)>& error_of,
+                                const std::function<StrategyOutcome(SolveContext&)>& attempt) {
+  if (!initial_guess_nonzero_) DELASSUS_PETSC(VecSet(iterate, 0.0));
   DELASSUS_PETSC(PetscLogEventBegin(log_events().solve, 0, 0, 0, 0));
   std::function<void(int, double)> monitor;
   if (monitor_)
     monitor = [](int iteration, double error) {
-      PetscPrintf(PETSC_COMM_WORLD, "%6d CS common error %.6e\n", iteration, error);
+      PetscPrintf(PETSC_COMM_WORLD, "%6d CS error %.6e\n", iteration, error);
     };
-  SolveContext context(problem, tolerance_, max_iterations_, max_seconds_, monitor);
-  const StrategyOutcome outcome = strategy_->solve(problem, impulse, context);
+  SolveContext context([&](Vec x) { return error_of(x).error; }, tolerance_, max_iterations_,
+                       max_seconds_, monitor);
+  const StrategyOutcome outcome = attempt(context);
 
   SolveSummary summary;
   summary.strategy = type_;
@@ -188,14 +223,13 @@ SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
   summary.iterations = outcome.iterations;
   summary.message = outcome.message;
   DELASSUS_PETSC(PetscLogEventBegin(log_events().check, 0, 0, 0, 0));
-  OwnedVec velocity = create_impulse_vector(problem);
-  const ErrorBreakdown final_error = common_error(problem, impulse, velocity);
+  const FinalError final_error = error_of(iterate);
   DELASSUS_PETSC(PetscLogEventEnd(log_events().check, 0, 0, 0, 0));
   summary.seconds = context.seconds();
   summary.error = final_error.error;
   summary.history = context.history();
 
-  // The framework's verdict: only the common error decides.
+  // The framework's verdict: only its own error decides.
   if (!final_error.finite) {
     summary.reason = ConvergedReason::diverged_nan;
     if (summary.message.empty()) summary.message = "the iterate holds NaN or Inf";
@@ -203,7 +237,7 @@ SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
     summary.reason = ConvergedReason::converged_error_tol;
   } else if (is_converged(outcome.reason)) {
     summary.reason = ConvergedReason::diverged_false_success;
-    summary.message = "strategy " + type_ + " reported convergence but the common error " +
+    summary.message = "strategy " + type_ + " reported convergence but the error " +
                       format_value(summary.error) + " is above the tolerance " +
                       format_value(tolerance_);
   } else {
@@ -230,8 +264,7 @@ void ContactSolver::view(PetscViewer viewer) const {
   PetscViewerASCIIPushTab(viewer);
   PetscViewerASCIIPrintf(viewer, "tolerance on the common error %g, maximum iterations %d\n",
                          tolerance_, max_iterations_);
-  if (max_seconds_ < 1e300)
-    PetscViewerASCIIPrintf(viewer, "time budget %g s\n", max_seconds_);
+  if (max_seconds_ < 1e300) PetscViewerASCIIPrintf(viewer, "time budget %g s\n", max_seconds_);
   PetscViewerASCIIPrintf(viewer, "initial guess %s\n",
                          initial_guess_nonzero_ ? "nonzero (warm start)" : "zero");
   strategy_->view(viewer);

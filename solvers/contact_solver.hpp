@@ -43,11 +43,23 @@ class ContactSolver {
   // (else zeroed first); on return the last iterate, a solution only if summary.usable().
   SolveSummary solve(const ContactProblem& problem, Vec impulse);
 
+  // Solves LCP(M, q) with a strategy that can (SolverStrategy::solves_lcp; Error otherwise).
+  // `unknowns` (z) as `impulse` above; the verdict is the LCP error (solvers/lcp_problem.hpp).
+  SolveSummary solve_lcp(const LcpProblem& problem, Vec unknowns);
+
   void view(PetscViewer viewer) const;
   SolverStrategy& strategy() { return *strategy_; }
 
  private:
   PetscErrorCode read_options(bool* list_all_strategies);
+  // The part of every solve that does not depend on the kind of problem: budgets, monitor,
+  // logging, and the verdict on the framework's error of the final iterate.
+  struct FinalError {
+    double error;
+    bool finite;
+  };
+  SolveSummary run(Vec iterate, const std::function<FinalError(Vec)>& error_of,
+                   const std::function<StrategyOutcome(SolveContext&)>& attempt);
 
   std::string prefix_;
   std::string type_ = "nsgs";

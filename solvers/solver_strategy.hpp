@@ -6,6 +6,7 @@
 
 #include "solvers/common_error.hpp"
 #include "solvers/contact_problem.hpp"
+#include "solvers/lcp_problem.hpp"
 #include "solvers/solve_summary.hpp"
 
 #include <petscviewer.h>
@@ -20,29 +21,29 @@ namespace delassus {
 // What the driver hands a strategy during a solve.
 class SolveContext {
  public:
-  SolveContext(const ContactProblem& problem, double tolerance, int max_iterations,
+  // `error_measure` is the framework's error of an iterate: the common error for contact
+  // problems, the LCP error for LCPs.
+  SolveContext(std::function<double(Vec)> error_measure, double tolerance, int max_iterations,
                double max_seconds, std::function<void(int, double)> monitor);
 
-  const ContactProblem& problem() const { return problem_; }
   double tolerance() const { return tolerance_; }
   int max_iterations() const { return max_iterations_; }
   double seconds() const;
   // True once the time budget is spent; strategies poll it between iterations.
   bool out_of_time() const { return seconds() > max_seconds_; }
 
-  // The common error of `impulse` after `iteration` iterations: recorded in the history and
-  // passed to the monitor. Strategies stop on this number, never on their own measure alone.
-  double measure_error(Vec impulse, int iteration);
+  // The framework's error of `iterate` after `iteration` iterations: recorded in the history
+  // and passed to the monitor. Strategies stop on this number, never on their own measure alone.
+  double measure_error(Vec iterate, int iteration);
   const std::vector<ErrorSample>& history() const { return history_; }
 
  private:
-  const ContactProblem& problem_;
+  std::function<double(Vec)> error_measure_;
   double tolerance_;
   int max_iterations_;
   double max_seconds_;
   std::function<void(int, double)> monitor_;
   std::chrono::steady_clock::time_point start_;
-  OwnedVec velocity_;
   std::vector<ErrorSample> history_;
 };
 
@@ -69,6 +70,11 @@ class SolverStrategy {
   // iterate there. The options prefix is the driver's ("cs_" by default, as in -cs_nsgs_omega).
   virtual StrategyOutcome solve(const ContactProblem& problem, Vec impulse,
                                 SolveContext& context) = 0;
+
+  // Strategies that can take a linear complementarity problem (Lemke, VI, Tao, …) say so and
+  // solve it from the start value in `unknowns` (z); the driver judges z by the LCP error.
+  virtual bool solves_lcp() const { return false; }
+  virtual StrategyOutcome solve_lcp(const LcpProblem& problem, Vec unknowns, SolveContext& context);
 
   void set_options_prefix(std::string prefix) { options_prefix_ = std::move(prefix); }
   const std::string& options_prefix() const { return options_prefix_; }
