@@ -440,4 +440,17 @@ void SignoriniCoulomb3D::do_alart_curnier(const double* impulse, const double* v
   }
 }
 
+// The Coulomb cone of 3D friction is not polyhedral, so only μ = 0 has an exact LCP: one
+// unknown z = r_n with slack w = u_n, and r = (z, 0, 0).
+std::optional<LcpForm> SignoriniCoulomb3D::do_lcp_form(double mu) const {
+  if (mu != 0.0) return std::nullopt;
+  LcpForm form;
+  form.impulse_from_unknowns = Eigen::MatrixXd::Zero(3, 1);
+  form.impulse_from_unknowns(0, 0) = 1.0;
+  form.slack_from_velocity = Eigen::MatrixXd::Zero(1, 3);
+  form.slack_from_velocity(0, 0) = 1.0;
+  form.slack_from_unknowns = Eigen::MatrixXd::Zero(1, 1);
+  return form;
+}
+
 }  // namespace delassus

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include <random>
 #include <vector>
 
 namespace delassus::testing {
@@ -39,6 +40,55 @@ inline ContactProblem dense_problem(int dimension, const Eigen::MatrixXd& delass
   DELASSUS_PETSC(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
   return ContactProblem(dimension, std::move(matrix), vector_from(free_velocity, dimension),
                         std::move(friction));
+}
+
+// A problem whose solution is known by construction: pick (r*, u*) satisfying the law for each
+// contact (stick, slide, separation), a random SPD W, and set q = u* − W r*.
+struct KnownProblem {
+  ContactProblem problem;
+  Eigen::VectorXd solution;
+};
+
+inline KnownProblem known_problem(int dimension, unsigned seed,
+                                  std::vector<double> friction = {0.5, 0.3, 0.0, 0.8, 0.2, 0.4}) {
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const int contacts = static_cast<int>(friction.size());
+  const int m = contacts * dimension;
+  Eigen::MatrixXd factor(m, m);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) factor(i, j) = uniform(generator);
+  // Diagonally dominant SPD: a unique solution for small μ.
+  const Eigen::MatrixXd delassus =
+      0.1 * factor * factor.transpose() + 2.0 * m * Eigen::MatrixXd::Identity(m, m);
+  Eigen::VectorXd impulse = Eigen::VectorXd::Zero(m), velocity = Eigen::VectorXd::Zero(m);
+  for (int alpha = 0; alpha < contacts; ++alpha) {
+    const int base = alpha * dimension;
+    const double mu = friction[alpha];
+    switch (alpha % 3) {
+      case 0:  // stick: r strictly inside the cone, u = 0
+        impulse[base] = 1.0 + alpha;
+        impulse[base + 1] = 0.3 * mu * impulse[base];
+        break;
+      case 1: {  // slide: r on the cone's boundary, opposite to u_t; u_n = 0
+        impulse[base] = 2.0;
+        Eigen::VectorXd slip = Eigen::VectorXd::Zero(dimension - 1);
+        slip[0] = 0.4;
+        if (dimension == 3) slip[1] = -0.7;
+        for (int k = 1; k < dimension; ++k) {
+          velocity[base + k] = slip[k - 1];
+          impulse[base + k] = -mu * impulse[base] * slip[k - 1] / slip.norm();
+        }
+        break;
+      }
+      default:  // separation: r = 0, u_n > 0
+        velocity[base] = 0.5;
+        velocity[base + 1] = -0.2;
+        break;
+    }
+  }
+  const Eigen::VectorXd free_velocity = velocity - delassus * impulse;
+  return {dense_problem(dimension, delassus, free_velocity, friction), impulse};
 }
 
 // Sets a PETSc option for the lifetime of the object (tests of the options layer).

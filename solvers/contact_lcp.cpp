@@ -1,0 +1,116 @@
+#include "solvers/contact_lcp.hpp"
+
+#include "solvers/block_row_matrix.hpp"
+#include "solvers/error.hpp"
+#include "solvers/vector_values.hpp"
+
+#include <algorithm>
+
+namespace delassus {
+
+ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
+  const int d = problem.dimension();
+  const PetscInt contacts = problem.contacts();
+  const auto friction = problem.friction();
+  std::vector<LcpForm> forms;
+  forms.reserve(contacts);
+  std::vector<PetscInt> offset(contacts + 1, 0);
+  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
+    auto form = problem.law(alpha).lcp_form(friction[alpha]);
+    if (!form)
+      throw Error("contact " + std::to_string(alpha) + ": law " +
+                  std::string(problem.law(alpha).name()) +
+                  " with mu = " + std::to_string(friction[alpha]) +
+                  " has no LCP form (a 3D friction cone is not polyhedral)");
+    offset[alpha + 1] = offset[alpha] + form->unknowns();
+    forms.push_back(std::move(*form));
+  }
+  const PetscInt n = offset[contacts];
+
+  // Blocks of W, dense per contact pair, give the pattern of M block for block.
+  const BlockRowMatrix delassus(problem.delassus(), d);
+  std::vector<PetscInt> row_nonzeros(n, 0);
+  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
+    PetscInt width = forms[alpha].unknowns();
+    for (PetscInt k = delassus.row_begin(alpha); k < delassus.row_end(alpha); ++k)
+      width += forms[delassus.block_column(k)].unknowns();
+    for (PetscInt i = offset[alpha]; i < offset[alpha + 1]; ++i) row_nonzeros[i] = width;
+  }
+  OwnedMat matrix;
+  DELASSUS_PETSC(MatCreate(PETSC_COMM_SELF, matrix.receive()));
+  DELASSUS_PETSC(MatSetSizes(matrix, n, n, n, n));
+  DELASSUS_PETSC(MatSetType(matrix, MATSEQAIJ));
+  DELASSUS_PETSC(MatSeqAIJSetPreallocation(matrix, 0, row_nonzeros.data()));
+
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  auto add_block = [&](PetscInt alpha, PetscInt beta, const RowMajor& block) {
+    std::vector<PetscInt> rows(block.rows()), columns(block.cols());
+    for (Eigen::Index i = 0; i < block.rows(); ++i) rows[i] = offset[alpha] + i;
+    for (Eigen::Index j = 0; j < block.cols(); ++j) columns[j] = offset[beta] + j;
+    DELASSUS_PETSC(MatSetValues(matrix, static_cast<PetscInt>(rows.size()), rows.data(),
+                                static_cast<PetscInt>(columns.size()), columns.data(), block.data(),
+                                INSERT_VALUES));
+  };
+  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
+    const Eigen::Map<const RowMajor> diagonal(delassus.diagonal_block(alpha), d, d);
+    add_block(alpha, alpha,
+              forms[alpha].slack_from_velocity * diagonal * forms[alpha].impulse_from_unknowns +
+                  forms[alpha].slack_from_unknowns);
+    for (PetscInt k = delassus.row_begin(alpha); k < delassus.row_end(alpha); ++k) {
+      const PetscInt beta = delassus.block_column(k);
+      const Eigen::Map<const RowMajor> block(delassus.block(k), d, d);
+      add_block(alpha, beta,
+                forms[alpha].slack_from_velocity * block * forms[beta].impulse_from_unknowns);
+    }
+  }
+  DELASSUS_PETSC(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
+  DELASSUS_PETSC(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
+
+  const std::vector<double> q = vector_values(problem.free_velocity());
+  std::vector<double> lcp_constant(n);
+  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
+    const Eigen::VectorXd block = forms[alpha].slack_from_velocity *
+                                  Eigen::Map<const Eigen::VectorXd>(q.data() + alpha * d, d);
+    std::copy(block.data(), block.data() + block.size(), lcp_constant.begin() + offset[alpha]);
+  }
+  ContactLcp form{
+      LcpProblem(std::move(matrix), vector_from_values(lcp_constant, 1)), std::move(offset), {}};
+  form.impulse_from_unknowns.reserve(contacts);
+  for (auto& law_form : forms) form.impulse_from_unknowns.push_back(law_form.impulse_from_unknowns);
+  form.lcp.title = problem.title;
+  form.lcp.description = "LCP form of a contact problem: " + problem.description;
+  return form;
+}
+
+void impulse_from_lcp_unknowns(const ContactLcp& form, Vec unknowns, Vec impulse) {
+  const PetscScalar* z = nullptr;
+  PetscScalar* r = nullptr;
+  DELASSUS_PETSC(VecGetArrayRead(unknowns, &z));
+  DELASSUS_PETSC(VecGetArray(impulse, &r));
+  for (std::size_t alpha = 0; alpha < form.impulse_from_unknowns.size(); ++alpha) {
+    const Eigen::MatrixXd& p = form.impulse_from_unknowns[alpha];
+    Eigen::Map<Eigen::VectorXd>(r + alpha * p.rows(), p.rows()) =
+        p * Eigen::Map<const Eigen::VectorXd>(z + form.unknown_offset[alpha], p.cols());
+  }
+  DELASSUS_PETSC(VecRestoreArray(impulse, &r));
+  DELASSUS_PETSC(VecRestoreArrayRead(unknowns, &z));
+}
+
+void lcp_unknowns_from_impulse(const ContactLcp& form, Vec impulse, Vec unknowns) {
+  const PetscScalar* r = nullptr;
+  PetscScalar* z = nullptr;
+  DELASSUS_PETSC(VecGetArrayRead(impulse, &r));
+  DELASSUS_PETSC(VecGetArray(unknowns, &z));
+  for (std::size_t alpha = 0; alpha < form.impulse_from_unknowns.size(); ++alpha) {
+    const Eigen::MatrixXd& p = form.impulse_from_unknowns[alpha];
+    const Eigen::VectorXd local =
+        p.completeOrthogonalDecomposition()
+            .solve(Eigen::Map<const Eigen::VectorXd>(r + alpha * p.rows(), p.rows()))
+            .cwiseMax(0.0);
+    std::copy(local.data(), local.data() + local.size(), z + form.unknown_offset[alpha]);
+  }
+  DELASSUS_PETSC(VecRestoreArray(unknowns, &z));
+  DELASSUS_PETSC(VecRestoreArrayRead(impulse, &r));
+}
+
+}  // namespace delassus
