@@ -71,6 +71,17 @@ class InteractionLaw {
     do_alart_curnier(impulse, velocity, mu, rho, residual, jacobian_impulse, jacobian_velocity);
   }
 
+  // Fischer–Burmeister residual φ(r, u) of the law's cone complementarity with De Saxcé's
+  // change of variable (laws/fischer_burmeister.hpp: K ∋ r ⊥ û ∈ K* mapped onto the Lorentz
+  // cone, φ = x + z − (x² + z²)^½ in its Jordan algebra), zero exactly at the law's solutions,
+  // and an element of its generalized Jacobian dφ = A dr + B du (row-major, as alart_curnier).
+  // Unlike Alart–Curnier it takes no weight ρ, and ½‖φ‖² is continuously differentiable.
+  void fischer_burmeister(const double* impulse, const double* velocity, double mu,
+                          double* residual, double* jacobian_impulse,
+                          double* jacobian_velocity) const {
+    do_fischer_burmeister(impulse, velocity, mu, residual, jacobian_impulse, jacobian_velocity);
+  }
+
   // The exact LCP form where the law is polyhedral; std::nullopt where it is not (3D cones).
   std::optional<LcpForm> lcp_form(double mu) const { return do_lcp_form(mu); }
 
@@ -84,6 +95,9 @@ class InteractionLaw {
   virtual void do_alart_curnier(const double* impulse, const double* velocity, double mu,
                                 const double* rho, double* residual, double* jacobian_impulse,
                                 double* jacobian_velocity) const = 0;
+  virtual void do_fischer_burmeister(const double* impulse, const double* velocity, double mu,
+                                     double* residual, double* jacobian_impulse,
+                                     double* jacobian_velocity) const = 0;
   virtual std::optional<LcpForm> do_lcp_form(double /*mu*/) const { return std::nullopt; }
 
  private:

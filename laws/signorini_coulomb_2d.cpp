@@ -1,6 +1,7 @@
 #include "laws/signorini_coulomb_2d.hpp"
 
 #include "laws/coulomb_cone.hpp"
+#include "laws/fischer_burmeister.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -224,6 +225,21 @@ std::optional<LcpForm> SignoriniCoulomb2D::do_lcp_form(double mu) const {
       0.0, 0.0, 1.0,                          //
       2.0 * mu, -1.0, 0.0;
   return form;
+}
+
+// Fischer–Burmeister with De Saxcé's change of variable: laws/fischer_burmeister.hpp (the
+// Lorentz cone of R^2, where it is the 2D cone {|v_t| <= v_n} and ŵ = sign(w_t)).
+void SignoriniCoulomb2D::do_fischer_burmeister(const double* impulse, const double* velocity,
+                                               double mu, double* residual,
+                                               double* jacobian_impulse,
+                                               double* jacobian_velocity) const {
+  Matrix a, b;
+  Eigen::Map<Vector> phi(residual);
+  phi = fischer_burmeister::residual<2>(Eigen::Map<const Vector>(impulse),
+                                        Eigen::Map<const Vector>(velocity), mu, &a, &b);
+  RowMajorMap jacobian_r(jacobian_impulse), jacobian_u(jacobian_velocity);
+  jacobian_r = a;
+  jacobian_u = b;
 }
 
 }  // namespace delassus

@@ -22,6 +22,9 @@ class SignoriniCoulomb2D final : public InteractionLaw {
   void do_alart_curnier(const double* impulse, const double* velocity, double mu, const double* rho,
                         double* residual, double* jacobian_impulse,
                         double* jacobian_velocity) const override;
+  void do_fischer_burmeister(const double* impulse, const double* velocity, double mu,
+                             double* residual, double* jacobian_impulse,
+                             double* jacobian_velocity) const override;
   std::optional<LcpForm> do_lcp_form(double mu) const override;
 };
 

@@ -1,6 +1,7 @@
 #include "laws/signorini_coulomb_3d.hpp"
 
 #include "laws/coulomb_cone.hpp"
+#include "laws/fischer_burmeister.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -451,6 +452,21 @@ std::optional<LcpForm> SignoriniCoulomb3D::do_lcp_form(double mu) const {
   form.slack_from_velocity(0, 0) = 1.0;
   form.slack_from_unknowns = Eigen::MatrixXd::Zero(1, 1);
   return form;
+}
+
+// Fischer–Burmeister with De Saxcé's change of variable: laws/fischer_burmeister.hpp (the
+// Lorentz cone of R^3).
+void SignoriniCoulomb3D::do_fischer_burmeister(const double* impulse, const double* velocity,
+                                               double mu, double* residual,
+                                               double* jacobian_impulse,
+                                               double* jacobian_velocity) const {
+  Matrix a, b;
+  Eigen::Map<Vector> phi(residual);
+  phi = fischer_burmeister::residual<3>(Eigen::Map<const Vector>(impulse),
+                                        Eigen::Map<const Vector>(velocity), mu, &a, &b);
+  RowMajorMap jacobian_r(jacobian_impulse), jacobian_u(jacobian_velocity);
+  jacobian_r = a;
+  jacobian_u = b;
 }
 
 }  // namespace delassus

@@ -23,6 +23,9 @@ class SignoriniCoulomb3D final : public InteractionLaw {
   void do_alart_curnier(const double* impulse, const double* velocity, double mu, const double* rho,
                         double* residual, double* jacobian_impulse,
                         double* jacobian_velocity) const override;
+  void do_fischer_burmeister(const double* impulse, const double* velocity, double mu,
+                             double* residual, double* jacobian_impulse,
+                             double* jacobian_velocity) const override;
   // Only frictionless contact (μ = 0) is polyhedral in 3D: z = r_n, w = u_n, r_t = 0.
   std::optional<LcpForm> do_lcp_form(double mu) const override;
 };

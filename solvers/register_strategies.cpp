@@ -12,10 +12,18 @@
 namespace delassus {
 
 const std::vector<StrategyRegistration>& registered_strategies() {
+  // clang-format off
   static const std::vector<StrategyRegistration> strategies = {
       DELASSUS_STRATEGY(nsgs),
       DELASSUS_STRATEGY(eg),
+      DELASSUS_STRATEGY(nsn),
+      DELASSUS_STRATEGY(prox),
+      DELASSUS_STRATEGY(vi),
+      DELASSUS_STRATEGY(tao),
+      DELASSUS_STRATEGY(lemke),
+      DELASSUS_STRATEGY(enum),
   };
+  // clang-format on
   return strategies;
 }
 

@@ -1,7 +1,9 @@
 // `delassus solve` as a user runs it: the summary line, the exit codes, the solution file, and
 // one-line errors naming the culprit for bad input.
 
+#include "cli_runner.hpp"
 #include "problem_builders.hpp"
+#include "scratch_directory.hpp"
 #include "shared_data.hpp"
 #include "solvers/common_error.hpp"
 #include "solvers/fclib_file.hpp"
@@ -17,32 +19,15 @@
 #include <string>
 
 using namespace delassus;
+using delassus::testing::CommandResult;
+using delassus::testing::count_lines;
+using delassus::testing::run_cli;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandResult {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult run_cli(const std::string& arguments) {
-  const std::string command = std::string(DELASSUS_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int raw = pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, output};
-}
-
-int count_lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
 fs::path scratch_directory() {
-  const fs::path directory = fs::temp_directory_path() / "delassus-test-solve-command";
+  const fs::path directory = testing::scratch_directory("solve-command");
   fs::create_directories(directory);
   return directory;
 }

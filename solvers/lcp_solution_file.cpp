@@ -1,0 +1,71 @@
+#include "solvers/lcp_solution_file.hpp"
+
+#include "solvers/error.hpp"
+#include "solvers/hdf5_file.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace delassus {
+
+namespace {
+
+void write_file(const std::string& path, const std::string& temporary,
+                std::span<const double> unknowns, std::span<const double> slack) {
+  auto fail = [&](const std::string& what) {
+    throw Error("cannot write LCP solution file '" + path + "': " + what);
+  };
+  const Hdf5ErrorSilence silence;  // before the handles: HDF5 stays quiet until they close
+  Hdf5Handle file =
+      hdf5_file_handle(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  if (!file) fail("cannot create the temporary file '" + temporary + "'");
+  {
+    const Hdf5Handle group = hdf5_group_handle(
+        H5Gcreate2(file.get(), "/solution", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    if (!group) fail("cannot create group /solution");
+  }
+  for (const auto& [name, values] :
+       {std::pair{"/solution/z", unknowns}, std::pair{"/solution/w", slack}}) {
+    const hsize_t extent = values.size();
+    const Hdf5Handle space = hdf5_dataspace_handle(H5Screate_simple(1, &extent, nullptr));
+    if (!space) fail(std::string("cannot create the dataspace of ") + name);
+    const Hdf5Handle dataset = hdf5_dataset_handle(H5Dcreate2(
+        file.get(), name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    if (!dataset) fail(std::string("cannot create dataset ") + name);
+    if (!values.empty() && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                    values.data()) < 0)
+      fail(std::string("cannot write dataset ") + name);
+  }
+  if (file.close() < 0) fail("closing the temporary file failed");  // closing flushes
+}
+
+}  // namespace
+
+void write_lcp_solution(const std::string& path, std::span<const double> unknowns,
+                        std::span<const double> slack) {
+  if (unknowns.size() != slack.size())
+    throw Error("cannot write LCP solution file '" + path + "': z has " +
+                std::to_string(unknowns.size()) + " entries but w has " +
+                std::to_string(slack.size()));
+  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+  try {
+    write_file(path, temporary, unknowns, slack);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw Error("cannot write LCP solution file '" + path + "': renaming '" + temporary +
+                "' to it failed: " + std::strerror(error));
+  }
+}
+
+}  // namespace delassus
