@@ -40,7 +40,7 @@ add_library(delassus_assembly STATIC ${DELASSUS_ASSEMBLY_SOURCES})
 target_link_libraries(delassus_assembly PUBLIC delassus_solvers PRIVATE delassus_warnings)
 
 # problems/: scenes and commands; they wire the other folders together.
-file(GLOB DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/*.cpp)
+file(GLOB DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/*.cpp ${PROJECT_SOURCE_DIR}/problems/validation/*.cpp)
 list(FILTER DELASSUS_PROBLEM_SOURCES EXCLUDE REGEX ".*/delassus_main\\.cpp$")
 add_library(delassus_problems STATIC ${DELASSUS_PROBLEM_SOURCES})
 target_link_libraries(delassus_problems PUBLIC delassus_assembly PRIVATE delassus_warnings)

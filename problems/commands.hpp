@@ -11,4 +11,8 @@ int run_solve_command();
 // case exists — a generated 2D disc packing solved by several strategies, compared.
 int run_demo_command();
 
+// delassus run -scene drop|incline|column|chain [-steps N] [-dt h] [-theta θ] [scene options]
+// [-cs_… solver options]: a validation scene of NSCD dynamics, measured vs analytic.
+int run_run_command();
+
 }  // namespace delassus

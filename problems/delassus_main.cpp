@@ -1,6 +1,7 @@
 // The `delassus` program: a PETSc application with subcommands.
 //   delassus solve -problem FILE [-solution OUT.hdf5] [solver options]
 //   delassus demo  [options]
+//   delassus run   -scene drop|incline|column|chain [options]
 // Errors print one line "delassus: error: …" and exit with status 1; a solve that does not
 // converge exits with status 2.
 
@@ -45,8 +46,10 @@ int main(int argc, char** argv) {
       status = delassus::run_solve_command();
     else if (command == "demo")
       status = delassus::run_demo_command();
+    else if (command == "run")
+      status = delassus::run_run_command();
     else
-      throw delassus::Error("unknown command '" + command + "'; known: solve, demo");
+      throw delassus::Error("unknown command '" + command + "'; known: solve, demo, run");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "delassus: error: %s\n", error.what());
     status = 1;

@@ -1,0 +1,136 @@
+#pragma once
+// One Moreau–Jean time step (NSCD, θ-method; Jean 1999, Champagne et al. 2014 §2.1) for a
+// scene of discs and fixed walls, in the order of DESIGN.md's data flow:
+//   detect    candidate pairs within the alert distance at q (cell lists, periodic images) →
+//             the persistent contact set (ids, last impulses);
+//   assemble  frames, gaps g* and H at the predicted configuration q + (1 − θ) h v;
+//             v_free = v + h M⁻¹ F_ext (driven dofs at their velocity, blocked ones at 0);
+//             W = H M⁻¹ Hᵀ through DelassusAssembly (pattern rebuilt only when the contact set
+//             changed, values refilled in place otherwise); q = H v_free + max(g*, 0)/h e_n;
+//   solve     u = W r + q with Signorini–Coulomb per contact, by the ContactSolver given,
+//             warm-started from each persistent contact's previous r;
+//   update    v⁺ = v_free + M⁻¹ Hᵀ r, q⁺ = q + h (θ v⁺ + (1 − θ) v), r stored per contact.
+// A solve whose common error does not confirm convergence stops the run: step() throws Error
+// naming the step, the reason and the error — a run never goes on from an unusable impulse.
+//
+// Why here, in assembly/, and not in problems/: the step is the bodies' evolution under
+// contact, the engine every scene shares; it sees the solver only through ContactSolver (type
+// chosen by options, never a strategy by name), so assembly still knows nothing of strategies.
+// Scenes (problems/validation/) set up states and measure.
+//
+// Periodic x: positions are never wrapped into [0, L); detection bins x modulo L and each disc
+// pair keeps its image shift (assembly/cell_list.hpp), so a contact across the seam keeps its
+// identity and displacements stay continuous.
+//
+// Unilateral condition (DESIGN.md, law 1): ũ_n = u_n + max(g*, 0)/h ≥ 0 with g* at the predicted
+// configuration. A contact that enters the set before it closes (alert distance ≥ the approach
+// of one step) then never overlaps: the step that catches it leaves g* (1 − θ) ≥ 0, the next
+// one g* = 0 exactly. Overlap only comes from a pair already overlapping or closing faster than
+// the alert distance per step; max(g*, 0) then stops it from growing, it does not push out.
+//
+// Where the time goes (deposited packings under gravity, NSGS to 1e-4, Release, one shared
+// core; tests/test_dynamics.cpp "[dynamics_cost]"): 1000 discs / 1984 contacts: detect 0.2 ms,
+// assemble 1.3–5.5 ms (pattern rebuilt: near misses open, so the set changes), update 0.1 ms,
+// solve 7–36 s (64 000–307 000 NSGS sweeps, fewer each step from the warm start); 4000 discs /
+// 7965 contacts: detect 0.8 ms, assemble 16 ms, update 0.4 ms, solve 0.9–41 s. Detection and
+// assembly are O(N) and negligible; the contact solve is the whole cost of a dense step.
+
+#include "assembly/body_state.hpp"
+#include "assembly/cell_list.hpp"
+#include "assembly/contact_kinematics.hpp"
+#include "assembly/contact_set.hpp"
+#include "assembly/delassus_assembly.hpp"
+#include "solvers/contact_solver.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace delassus {
+
+struct MoreauJeanOptions {
+  double time_step = 1e-3;       // h, s
+  double theta = 0.5;            // θ ∈ [0, 1]
+  double alert_distance = 0.0;   // m; a pair is a contact when its gap is ≤ this
+  std::optional<double> period;  // L, m, when x is periodic
+  double friction = 0.3;         // μ between discs
+  double wall_friction = 0.3;    // μ between a disc and a wall
+  bool warm_start = true;        // start each solve from the contacts' previous r
+};
+
+// What one step did and where its time went.
+struct StepRecord {
+  int step = 0;       // 1 for the first step
+  double time = 0.0;  // at the end of the step
+  int contacts = 0;
+  int added = 0;                // contacts new in this step
+  int removed = 0;              // contacts of the previous step gone
+  bool pattern_reused = false;  // W refilled on the previous step's pattern
+  bool solved = false;          // false when there was no contact (nothing to solve)
+  std::string reason;           // the solver's reason, or NO_CONTACTS
+  int iterations = 0;
+  double error = 0.0;  // common error of the impulse used
+  double seconds_detect = 0.0;
+  double seconds_assemble = 0.0;
+  double seconds_solve = 0.0;
+  double seconds_update = 0.0;
+};
+
+class MoreauJeanStepper {
+ public:
+  // Throws Error for an invalid state (BodyState::validate), h not positive, θ outside [0, 1],
+  // a negative alert distance or μ, a wall whose normal is not unit. Sets the velocity of
+  // blocked dofs to 0 and of velocity-driven dofs to their imposed value.
+  MoreauJeanStepper(BodyState state, std::vector<Wall> walls, MoreauJeanOptions options);
+
+  // One step with `solver` (its type, tolerance and budgets as configured; the initial-guess
+  // flag is set here from options.warm_start). Throws Error if the solve is not converged.
+  StepRecord step(ContactSolver& solver);
+
+  const BodyState& state() const { return state_; }
+  BodyState& state() { return state_; }  // for scenes that change imposed values between steps
+  const std::vector<Wall>& walls() const { return walls_; }
+  const MoreauJeanOptions& options() const { return options_; }
+  const ContactSet& contact_set() const { return contacts_; }
+  // Frames of the last step's contacts, at its predicted configuration, in the set's order.
+  const std::vector<ContactKinematics>& kinematics() const { return kinematics_; }
+  double time() const { return time_; }
+  int steps() const { return steps_; }
+
+  // Gap of a contact key at the current configuration (minimum image for disc pairs).
+  double current_gap(const ContactKey& key) const;
+
+ private:
+  void detect(StepRecord& record);
+  void assemble(StepRecord& record);
+
+  BodyState state_;
+  std::vector<Wall> walls_;
+  MoreauJeanOptions options_;
+  double time_ = 0.0;
+  int steps_ = 0;
+
+  CellList cell_list_;
+  std::vector<DiscPair> pairs_;
+  std::vector<ContactKey> keys_;
+  ContactSet contacts_;
+  bool pattern_valid_ = false;
+
+  std::vector<Eigen::Vector2d> predicted_;
+  std::vector<double> radii_;
+  std::vector<DiscVector> inverse_masses_;
+  std::vector<DiscVector> free_velocities_;
+  std::vector<ContactKinematics> kinematics_;
+  std::vector<ContactJacobian> jacobians_;
+  std::vector<double> gaps_;
+  std::vector<double> friction_;
+  std::vector<DiscVector> body_impulses_;
+
+  std::unique_ptr<DelassusAssembly> assembly_;
+  OwnedMat delassus_;
+  OwnedVec free_velocity_;
+  OwnedVec impulse_;
+};
+
+}  // namespace delassus
