@@ -89,7 +89,7 @@ double wall_load_ratio(const DiscPacking& packing, const std::vector<ContactKine
 
 int run_demo_command() {
   DiscPackingParameters parameters;
-  char strategies[256] = "nsgs,eg";
+  char strategies[256] = "nsgs,prox";
   DELASSUS_PETSC(read_demo_options(&parameters, strategies, sizeof strategies));
   if (string_option("-cs_type"))
     throw Error("option -cs_type: the demo runs every strategy of -demo_strategies; use that");

@@ -91,6 +91,8 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
   PetscBool reason = converged_reason_ ? PETSC_TRUE : PETSC_FALSE;
   PetscBool view = view_after_solve_ ? PETSC_TRUE : PETSC_FALSE;
   PetscBool nonzero = initial_guess_nonzero_ ? PETSC_TRUE : PETSC_FALSE;
+  char fallback_name[256] = "";
+  PetscBool fallback_set = PETSC_FALSE;
 
   std::string types_list;
   for (const auto& registration : registered_strategies())
@@ -116,6 +118,9 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
   PetscCall(PetscOptionsBool("-cs_initial_guess_nonzero",
                              "Start from the given impulse (warm start) instead of zero",
                              "ContactSolver", nonzero, &nonzero, &flag));
+  PetscCall(PetscOptionsString(
+      "-cs_fallback", "Strategy that re-solves from the failed iterate of a failed solve",
+      "ContactSolver", fallback_name, fallback_name, sizeof fallback_name, &fallback_set));
   *list_all_strategies = PetscOptionsObject->printhelp == PETSC_TRUE;
   PetscOptionsEnd();
 
@@ -128,6 +133,7 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
   converged_reason_ = reason;
   view_after_solve_ = view;
   initial_guess_nonzero_ = nonzero;
+  fallback_type_ = fallback_set ? fallback_name : "";
   PetscFunctionReturn(0);
 }
 
@@ -155,6 +161,16 @@ void ContactSolver::set_from_options() {
   };
   DELASSUS_PETSC(read_strategy(*strategy_));
   strategy_->check_options();
+  fallback_.reset();
+  if (!fallback_type_.empty()) {
+    if (fallback_type_ == type_)
+      throw Error("option -" + prefix_ + "cs_fallback: value '" + fallback_type_ +
+                  "' is the strategy itself; name another strategy");
+    fallback_ = create_strategy(fallback_type_, "-" + prefix_ + "cs_fallback");
+    fallback_->set_options_prefix(prefix_ + "cs_");
+    DELASSUS_PETSC(read_strategy(*fallback_));
+    fallback_->check_options();
+  }
   if (list_all) {
     for (const auto& registration : registered_strategies()) {
       if (type_ == registration.type) continue;
@@ -176,8 +192,9 @@ SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
     const ErrorBreakdown error = common_error(problem, r, velocity);
     return FinalError{error.error, error.finite};
   };
-  return run(impulse, error_of,
-             [&](SolveContext& context) { return strategy_->solve(problem, impulse, context); });
+  return run_with_fallback(impulse, error_of, [&](SolverStrategy& strategy, SolveContext& context) {
+    return strategy.solve(problem, impulse, context);
+  });
 }
 
 SolveSummary ContactSolver::solve_lcp(const LcpProblem& problem, Vec unknowns) {
@@ -189,6 +206,9 @@ SolveSummary ContactSolver::solve_lcp(const LcpProblem& problem, Vec unknowns) {
     throw Error("option -" + prefix_ + "cs_type: strategy " + type_ +
                 " cannot solve an LCP; strategies that can: " + (able.empty() ? "none" : able));
   }
+  if (fallback_ && !fallback_->solves_lcp())
+    throw Error("option -" + prefix_ + "cs_fallback: strategy " + fallback_type_ +
+                " cannot solve an LCP");
   PetscInt length = 0;
   DELASSUS_PETSC(VecGetSize(unknowns, &length));
   if (length != problem.size())
@@ -199,14 +219,33 @@ SolveSummary ContactSolver::solve_lcp(const LcpProblem& problem, Vec unknowns) {
     const LcpErrorBreakdown error = lcp_error(problem, z, slack);
     return FinalError{error.error, error.finite};
   };
-  return run(unknowns, error_of, [&](SolveContext& context) {
-    return strategy_->solve_lcp(problem, unknowns, context);
-  });
+  return run_with_fallback(unknowns, error_of,
+                           [&](SolverStrategy& strategy, SolveContext& context) {
+                             return strategy.solve_lcp(problem, unknowns, context);
+                           });
+}
+
+SolveSummary ContactSolver::run_with_fallback(Vec iterate,
+                                              const std::function<FinalError(Vec)>& error_of,
+                                              const Attempt& attempt) {
+  SolveSummary first = run(iterate, error_of, *strategy_, attempt, !initial_guess_nonzero_);
+  if (first.converged() || !fallback_) return first;
+  if (first.reason == ConvergedReason::diverged_nan) DELASSUS_PETSC(VecSet(iterate, 0.0));
+  SolveSummary second = run(iterate, error_of, *fallback_, attempt, false);
+  second.attempts = {
+      first.brief_report() + " (" + first.message + ")",
+      second.brief_report() + (second.message.empty() ? "" : " (" + second.message + ")")};
+  second.message = "first attempt " + first.strategy + " " + std::string(to_string(first.reason)) +
+                   " at error " + format_value(first.error) + ", then fallback " + second.strategy +
+                   " from its iterate" + (second.message.empty() ? "" : ": " + second.message);
+  second.strategy = first.strategy + "->" + second.strategy;
+  second.seconds += first.seconds;
+  return second;
 }
 
 SolveSummary ContactSolver::run(Vec iterate, const std::function<FinalError(Vec)>& error_of,
-                                const std::function<StrategyOutcome(SolveContext&)>& attempt) {
-  if (!initial_guess_nonzero_) DELASSUS_PETSC(VecSet(iterate, 0.0));
+                                SolverStrategy& strategy, const Attempt& attempt, bool zero_start) {
+  if (zero_start) DELASSUS_PETSC(VecSet(iterate, 0.0));
   DELASSUS_PETSC(PetscLogEventBegin(log_events().solve, 0, 0, 0, 0));
   std::function<void(int, double)> monitor;
   if (monitor_)
@@ -215,10 +254,10 @@ SolveSummary ContactSolver::run(Vec iterate, const std::function<FinalError(Vec)
     };
   SolveContext context([&](Vec x) { return error_of(x).error; }, tolerance_, max_iterations_,
                        max_seconds_, monitor);
-  const StrategyOutcome outcome = attempt(context);
+  const StrategyOutcome outcome = attempt(strategy, context);
 
   SolveSummary summary;
-  summary.strategy = type_;
+  summary.strategy = std::string(strategy.type());
   summary.tolerance = tolerance_;
   summary.iterations = outcome.iterations;
   summary.message = outcome.message;
@@ -237,7 +276,7 @@ SolveSummary ContactSolver::run(Vec iterate, const std::function<FinalError(Vec)
     summary.reason = ConvergedReason::converged_error_tol;
   } else if (is_converged(outcome.reason)) {
     summary.reason = ConvergedReason::diverged_false_success;
-    summary.message = "strategy " + type_ + " reported convergence but the error " +
+    summary.message = "strategy " + summary.strategy + " reported convergence but the error " +
                       format_value(summary.error) + " is above the tolerance " +
                       format_value(tolerance_);
   } else {
@@ -246,7 +285,8 @@ SolveSummary ContactSolver::run(Vec iterate, const std::function<FinalError(Vec)
   DELASSUS_PETSC(PetscLogEventEnd(log_events().solve, 0, 0, 0, 0));
 
   if (converged_reason_) {
-    PetscPrintf(PETSC_COMM_WORLD, "Contact solve %s %s iterations %d error %.6e%s%s\n",
+    PetscPrintf(PETSC_COMM_WORLD, "Contact solve (%s) %s %s iterations %d error %.6e%s%s\n",
+                summary.strategy.c_str(),
                 summary.converged() ? "converged due to" : "did not converge due to",
                 std::string(to_string(summary.reason)).c_str(), summary.iterations, summary.error,
                 summary.message.empty() ? "" : ": ", summary.message.c_str());

@@ -58,8 +58,13 @@ class ContactSolver {
     double error;
     bool finite;
   };
+  using Attempt = std::function<StrategyOutcome(SolverStrategy&, SolveContext&)>;
   SolveSummary run(Vec iterate, const std::function<FinalError(Vec)>& error_of,
-                   const std::function<StrategyOutcome(SolveContext&)>& attempt);
+                   SolverStrategy& strategy, const Attempt& attempt, bool zero_start);
+  // The first attempt, then (if it failed and -cs_fallback names a strategy) the fallback
+  // from the failed iterate (from zero if that holds NaN/Inf), both reported.
+  SolveSummary run_with_fallback(Vec iterate, const std::function<FinalError(Vec)>& error_of,
+                                 const Attempt& attempt);
 
   std::string prefix_;
   std::string type_ = "nsgs";
@@ -70,7 +75,9 @@ class ContactSolver {
   bool converged_reason_ = false;
   bool view_after_solve_ = false;
   bool initial_guess_nonzero_ = false;
+  std::string fallback_type_;
   std::unique_ptr<SolverStrategy> strategy_;
+  std::unique_ptr<SolverStrategy> fallback_;  // -cs_fallback, or none
 };
 
 }  // namespace delassus

@@ -39,6 +39,8 @@ struct SolveSummary {
   double error = 0.0;  // the common error of the returned iterate, computed by the framework
   double tolerance = 0.0;
   std::vector<ErrorSample> history;
+  // With -cs_fallback: the brief report of every attempt, first to last (empty otherwise).
+  std::vector<std::string> attempts;
 
   bool converged() const { return is_converged(reason); }
   // The answer may be used as a solution only when the solve converged.

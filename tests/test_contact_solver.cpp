@@ -209,3 +209,50 @@ TEST_CASE("NSGS stalls on the fclib box stack and says so", "[solvers][fclib]") 
   CHECK(summary.error > 1e-8);
   CHECK(summary.iterations == 3000);
 }
+
+TEST_CASE("a failed solve falls back to another strategy and reports both attempts",
+          "[solvers][options]") {
+  auto [problem, expected] = known_problem(3, 21);
+  ScopedOption fallback("-cs_fallback", "nsn");
+  ScopedOption budget("-cs_max_it", "2");
+  ContactSolver solver;
+  solver.set_from_options();
+  solver.set_tolerance(1e-12);
+  OwnedVec impulse = create_impulse_vector(problem);
+  const SolveSummary summary = solver.solve(problem, impulse);
+  CHECK(summary.converged());
+  CHECK(summary.strategy == "nsgs->nsn");
+  REQUIRE(summary.attempts.size() == 2);
+  CHECK_THAT(summary.attempts[0], Catch::Contains("solver=nsgs reason=DIVERGED_MAX_IT"));
+  CHECK_THAT(summary.attempts[1], Catch::Contains("solver=nsn reason=CONVERGED_ERROR_TOL"));
+  CHECK_THAT(summary.message, Catch::Contains("then fallback nsn"));
+  CHECK((values_of(impulse) - expected).norm() <= 1e-9 * expected.norm());
+}
+
+TEST_CASE("a fallback that also fails leaves the solve unusable", "[solvers][options]") {
+  auto [problem, expected] = known_problem(2, 22);
+  ScopedOption fallback("-cs_fallback", "eg");
+  ScopedOption budget("-cs_max_it", "1");
+  ContactSolver solver;
+  solver.set_from_options();
+  solver.set_tolerance(1e-14);
+  const SolveSummary summary = solver.solve(problem, create_impulse_vector(problem));
+  CHECK_FALSE(summary.usable());
+  CHECK(summary.attempts.size() == 2);
+  CHECK(summary.strategy == "nsgs->eg");
+}
+
+TEST_CASE("the fallback must be another known strategy", "[solvers][options]") {
+  {
+    ScopedOption same("-cs_fallback", "nsgs");
+    ContactSolver solver;
+    REQUIRE_THROWS_WITH(solver.set_from_options(),
+                        Catch::Contains("-cs_fallback") && Catch::Contains("itself"));
+  }
+  {
+    ScopedOption unknown("-cs_fallback", "foo");
+    ContactSolver solver;
+    REQUIRE_THROWS_WITH(solver.set_from_options(), Catch::Contains("-cs_fallback") &&
+                                                       Catch::Contains("unknown strategy 'foo'"));
+  }
+}
