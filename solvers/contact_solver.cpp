@@ -172,11 +172,13 @@ void ContactSolver::set_from_options() {
     fallback_->check_options();
   }
   if (list_all) {
+    strategy_->list_nested_options();
     for (const auto& registration : registered_strategies()) {
       if (type_ == registration.type) continue;
       auto other = registration.create();
       other->set_options_prefix(prefix_ + "cs_");
       DELASSUS_PETSC(read_strategy(*other));
+      other->list_nested_options();
     }
   }
 }

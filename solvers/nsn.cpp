@@ -38,6 +38,7 @@
 // W and a pass over the contacts, cheap next to a factorization); iterations are Newton steps.
 
 #include "solvers/block_row_matrix.hpp"
+#include "solvers/direct_solver_defaults.hpp"
 #include "solvers/error.hpp"
 #include "solvers/solver_strategy.hpp"
 
@@ -208,6 +209,14 @@ class SemismoothNewtonStrategy final : public SolverStrategy {
     choice("formulation", formulation_, kFormulations);
   }
 
+  void list_nested_options() const override {
+    OwnedKsp ksp;
+    DELASSUS_PETSC(KSPCreate(PETSC_COMM_SELF, ksp.receive()));
+    DELASSUS_PETSC(KSPSetOptionsPrefix(ksp, ksp_prefix().c_str()));
+    set_direct_solver_defaults(ksp);
+    DELASSUS_PETSC(KSPSetFromOptions(ksp));
+  }
+
   void view(PetscViewer viewer) const override {
     const std::string equation = formulation_ == "fb"
                                      ? std::string("Fischer-Burmeister")
@@ -275,16 +284,7 @@ class SemismoothNewtonStrategy final : public SolverStrategy {
     ksp_.reset();
     DELASSUS_PETSC(KSPCreate(PETSC_COMM_SELF, ksp_.receive()));
     DELASSUS_PETSC(KSPSetOptionsPrefix(ksp_, ksp_prefix().c_str()));
-    DELASSUS_PETSC(KSPSetType(ksp_, KSPPREONLY));
-    PC pc = nullptr;
-    DELASSUS_PETSC(KSPGetPC(ksp_, &pc));
-    DELASSUS_PETSC(PCSetType(pc, PCLU));
-    DELASSUS_PETSC(PCFactorSetMatSolverType(pc, MATSOLVERPETSC));
-    // PETSc's LU does not pivot; on the rank-deficient W of granular problems a zero pivot then
-    // stops Newton at its first step. A shift of the zero pivots only (MAT_SHIFT_NONZERO) lets
-    // it go on (measured: PerioBox and local_problem_test converge, they broke down without);
-    // regular Jacobians never see it. -cs_nsn_pc_factor_shift_type none turns it off.
-    DELASSUS_PETSC(PCFactorSetShiftType(pc, MAT_SHIFT_NONZERO));
+    set_direct_solver_defaults(ksp_);
     DELASSUS_PETSC(KSPSetOperators(ksp_, jacobian_->matrix(), jacobian_->matrix()));
     DELASSUS_PETSC(KSPSetFromOptions(ksp_));
   }

@@ -95,6 +95,8 @@ class ProximalPointStrategy final : public SolverStrategy {
     inner_->check_options();
   }
 
+  void list_nested_options() const override { inner_->list_nested_options(); }
+
   void view(PetscViewer viewer) const override {
     PetscViewerASCIIPrintf(viewer,
                            "PROX: proximal point, initial sigma %g (0 = mean diag W), shrink %g, "

@@ -65,6 +65,9 @@ class SolverStrategy {
   // Throws Error naming the option, the value and the allowed range.
   virtual void check_options() const {}
   virtual void view(PetscViewer viewer) const = 0;
+  // With -help: let the PETSc objects this strategy nests (KSP, SNES, Tao) print their options
+  // too, although they are only created at solve time. Nothing to do by default.
+  virtual void list_nested_options() const {}
 
   // Iterates from the start value in `impulse` (zero or a warm start) and leaves its last
   // iterate there. The options prefix is the driver's ("cs_" by default, as in -cs_nsgs_omega).

@@ -24,6 +24,7 @@
 //          -cs_tao_tao_monitor, -cs_tao_ksp_type, -cs_tao_pc_type, -cs_tao_tao_ls_type …).
 
 #include "solvers/box_mcp.hpp"
+#include "solvers/direct_solver_defaults.hpp"
 #include "solvers/error.hpp"
 #include "solvers/solver_strategy.hpp"
 
@@ -143,6 +144,17 @@ class TaoStrategy final : public SolverStrategy {
                   "' is not allowed; must be lcp or box");
   }
 
+  void list_nested_options() const override {
+    OwnedTao tao;
+    DELASSUS_PETSC(TaoCreate(PETSC_COMM_SELF, tao.receive()));
+    DELASSUS_PETSC(TaoSetOptionsPrefix(tao, (options_prefix() + "tao_").c_str()));
+    DELASSUS_PETSC(TaoSetType(tao, TAOSSILS));
+    KSP ksp = nullptr;
+    DELASSUS_PETSC(TaoGetKSP(tao, &ksp));
+    if (ksp) set_direct_solver_defaults(ksp);
+    DELASSUS_PETSC(TaoSetFromOptions(tao));
+  }
+
   void view(PetscViewer viewer) const override {
     PetscViewerASCIIPrintf(viewer,
                            "Tao: complementarity types on the MCP form (2D friction as %s), "
@@ -236,13 +248,7 @@ class TaoStrategy final : public SolverStrategy {
       DELASSUS_PETSC(TaoSetJacobianRoutine(tao_, jacobian, jacobian, form_jacobian, &state));
       KSP ksp = nullptr;
       DELASSUS_PETSC(TaoGetKSP(tao_, &ksp));
-      if (ksp) {
-        PC pc = nullptr;
-        DELASSUS_PETSC(KSPSetType(ksp, KSPPREONLY));
-        DELASSUS_PETSC(KSPGetPC(ksp, &pc));
-        DELASSUS_PETSC(PCSetType(pc, PCLU));
-        DELASSUS_PETSC(PCFactorSetShiftType(pc, MAT_SHIFT_NONZERO));
-      }
+      if (ksp) set_direct_solver_defaults(ksp);
       // The merit ½‖Φ‖² is ≥ 0 and 0 only at solutions: no "small enough" minimum (some types
       // set a positive one, then stop with CONVERGED_MINF on an inexact iterate).
       DELASSUS_PETSC(TaoSetFunctionLowerBound(tao_, 0.0));

@@ -25,6 +25,7 @@
 //          SNES's own under -cs_vi_.
 
 #include "solvers/box_mcp.hpp"
+#include "solvers/direct_solver_defaults.hpp"
 #include "solvers/error.hpp"
 #include "solvers/solver_strategy.hpp"
 
@@ -122,6 +123,17 @@ class ViStrategy final : public SolverStrategy {
                   "' is not allowed; must be lcp or box");
   }
 
+  void list_nested_options() const override {
+    OwnedSNES snes;
+    DELASSUS_PETSC(SNESCreate(PETSC_COMM_SELF, snes.receive()));
+    DELASSUS_PETSC(SNESSetOptionsPrefix(snes, (options_prefix() + "vi_").c_str()));
+    DELASSUS_PETSC(SNESSetType(snes, SNESVINEWTONRSLS));
+    KSP ksp = nullptr;
+    DELASSUS_PETSC(SNESGetKSP(snes, &ksp));
+    set_direct_solver_defaults(ksp);
+    DELASSUS_PETSC(SNESSetFromOptions(snes));
+  }
+
   void view(PetscViewer viewer) const override {
     PetscViewerASCIIPrintf(viewer,
                            "VI: PETSc SNES on the MCP form, 2D friction as %s (frictionless: "
@@ -179,12 +191,8 @@ class ViStrategy final : public SolverStrategy {
     DELASSUS_PETSC(SNESSetTolerances(snes_, PETSC_DEFAULT, 0.0, PETSC_DEFAULT,
                                      context.max_iterations(), PETSC_MAX_INT));
     KSP ksp = nullptr;
-    PC pc = nullptr;
     DELASSUS_PETSC(SNESGetKSP(snes_, &ksp));
-    DELASSUS_PETSC(KSPSetType(ksp, KSPPREONLY));
-    DELASSUS_PETSC(KSPGetPC(ksp, &pc));
-    DELASSUS_PETSC(PCSetType(pc, PCLU));
-    DELASSUS_PETSC(PCFactorSetShiftType(pc, MAT_SHIFT_NONZERO));
+    set_direct_solver_defaults(ksp);
     DELASSUS_PETSC(SNESMonitorSet(snes_, monitor_error, &state, nullptr));
     DELASSUS_PETSC(SNESSetConvergenceTest(snes_, framework_convergence_test, &state, nullptr));
     DELASSUS_PETSC(SNESSetFromOptions(snes_));

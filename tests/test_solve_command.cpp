@@ -186,6 +186,8 @@ TEST_CASE("solve with -help lists the options of every strategy", "[cli]") {
   CHECK(result.status == 0);
   for (const char* option :
        {"-cs_type", "-cs_tol", "-cs_max_it", "-cs_monitor", "-cs_converged_reason", "-cs_view",
-        "-cs_nsgs_omega", "-cs_nsgs_ordering", "-cs_nsgs_seed", "-cs_eg_rho", "-problem"})
+        "-cs_nsgs_omega", "-cs_nsgs_ordering", "-cs_nsgs_seed", "-cs_eg_rho", "-problem",
+        "-cs_fallback", "-cs_nsn_ksp_type", "-cs_prox_nsn_pc_type", "-cs_vi_snes_type",
+        "-cs_tao_tao_type"})
     CHECK_THAT(result.output, Catch::Contains(option));
 }
