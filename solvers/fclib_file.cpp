@@ -1,4 +1,5 @@
 #include "solvers/fclib_file.hpp"
+#include "solvers/atomic_write.hpp"
 #include "solvers/vector_values.hpp"
 
 #include "solvers/error.hpp"
@@ -716,24 +717,10 @@ void write_fclib_problem(const std::string& path, const ContactProblem& problem,
   }
   const FclibMatrix w = fclib_matrix(problem, format, path);
 
-  // Written under a name of its own and renamed when complete, so that `path` is either the
-  // old file or the whole new one, never a part.
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
-  try {
+  write_atomically(path, "fclib file", [&](const std::string& temporary) {
     FclibWriter file(path, temporary);
     write_local_file(file, problem, w, solution);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw;
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw Error("cannot write fclib file '" + path + "': renaming '" + temporary +
-                "' to it failed: " + std::strerror(error));
-  }
+  });
 }
 
 }  // namespace delassus

@@ -1,4 +1,5 @@
 #include "solvers/lcp_solution_file.hpp"
+#include "solvers/atomic_write.hpp"
 
 #include "solvers/error.hpp"
 #include "solvers/hdf5_file.hpp"
@@ -51,21 +52,9 @@ void write_lcp_solution(const std::string& path, std::span<const double> unknown
     throw Error("cannot write LCP solution file '" + path + "': z has " +
                 std::to_string(unknowns.size()) + " entries but w has " +
                 std::to_string(slack.size()));
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
-  try {
+  write_atomically(path, "LCP solution file", [&](const std::string& temporary) {
     write_file(path, temporary, unknowns, slack);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw;
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw Error("cannot write LCP solution file '" + path + "': renaming '" + temporary +
-                "' to it failed: " + std::strerror(error));
-  }
+  });
 }
 
 }  // namespace delassus
