@@ -19,11 +19,14 @@
 
 namespace delassus {
 
-// A fixed plane (a line in 2D) with no dofs. The free side is {x : (x − point)·normal ≥ 0};
-// `normal` must be a unit vector.
+// A plane (a line in 2D). The free side is {x : (x − point)·normal ≥ 0}; `normal` must be a
+// unit vector. A fixed wall has no dofs. A wall may instead be carried by a rigid body (a flat
+// first body, e.g. a loaded platen): it translates with the body, `point` is then its offset
+// from the body's centre, and the body's rotation must be blocked (the plane does not turn).
 struct Wall {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitY();
+  int body = -1;  // the carrying body, or −1 for a fixed wall
 };
 
 // One body's block of H: rows (n, t), columns the body's dofs (v_x, v_y, ω).

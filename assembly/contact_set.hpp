@@ -1,7 +1,8 @@
 #pragma once
 // The persistent contact set (DESIGN.md data flow: "persistent contact set (id, pair, law,
 // internal state)"): the contacts of a scene from one step to the next. A contact is keyed by
-// its pair — disc a and disc b at a periodic image, or disc a and wall b — and keeps its id and
+// its pair — contactor a and contactor b at a periodic image, or contactor a and wall b (a
+// contactor is a disc of a body: body_state.hpp; a plain disc is one) — and keeps its id and
 // its internal state for as long as detection reports the pair within the alert distance; a
 // pair that leaves and comes back is a new contact with a new id.
 //
@@ -24,9 +25,9 @@ namespace delassus {
 
 struct ContactKey {
   bool against_wall = false;  // b is wall index `b`, not a disc
-  int a = 0;                  // a disc
-  int b = 0;                  // a disc (a < b) or a wall
-  int image = 0;              // periodic image of disc b: x_b + image · L e_x; 0 against a wall
+  int a = 0;                  // a contactor
+  int b = 0;                  // a contactor (a < b) or a wall
+  int image = 0;              // periodic image of contactor b: x_b + image · L e_x; 0 at a wall
   auto operator<=>(const ContactKey&) const = default;
 };
 

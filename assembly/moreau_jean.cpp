@@ -65,33 +65,70 @@ MoreauJeanStepper::MoreauJeanStepper(BodyState state, std::vector<Wall> walls,
     throw Error("alert distance " + number(options_.alert_distance) + " must be finite and >= 0");
   if (!finite_at_least(options_.friction, 0.0) || !finite_at_least(options_.wall_friction, 0.0))
     throw Error("friction coefficients must be finite and >= 0");
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    if (!(std::abs(walls_[w].normal.squaredNorm() - 1.0) <= 1e-12) || !walls_[w].point.allFinite())
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = walls_[w];
+    if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= 1e-12) || !wall.point.allFinite())
       throw Error("wall " + std::to_string(w) + " needs a finite point and a unit normal");
+    if (wall.body < -1 || wall.body >= state_.bodies())
+      throw Error("wall " + std::to_string(w) + " is carried by body " + std::to_string(wall.body) +
+                  ", not one of the " + std::to_string(state_.bodies()) + " bodies (or -1: fixed)");
+    if (wall.body >= 0 && state_.kinds[wall.body][2] != DofKind::blocked)
+      throw Error("wall " + std::to_string(w) + " is carried by body " + std::to_string(wall.body) +
+                  " whose rotation is not blocked; a carried wall only translates");
+  }
+}
+
+Wall MoreauJeanStepper::wall_at(int index, std::span<const Eigen::Vector2d> body_positions) const {
+  Wall wall = walls_[index];
+  if (wall.body >= 0) wall.point += body_positions[wall.body];
+  return wall;
 }
 
 double MoreauJeanStepper::current_gap(const ContactKey& key) const {
-  const Eigen::Vector2d& centre = state_.positions[key.a];
-  const double radius = state_.discs[key.a].radius;
-  if (key.against_wall) return (centre - walls_[key.b].point).dot(walls_[key.b].normal) - radius;
-  Eigen::Vector2d other = state_.positions[key.b];
+  const Eigen::Vector2d centre = state_.contactor_centre(key.a);
+  const double radius = state_.contactors[key.a].radius;
+  if (key.against_wall) {
+    const Wall wall = wall_at(key.b, state_.positions);
+    return (centre - wall.point).dot(wall.normal) - radius;
+  }
+  Eigen::Vector2d other = state_.contactor_centre(key.b);
   if (options_.period) other.x() += key.image * *options_.period;
-  return (centre - other).norm() - radius - state_.discs[key.b].radius;
+  return (centre - other).norm() - radius - state_.contactors[key.b].radius;
 }
 
 void MoreauJeanStepper::detect(StepRecord& record) {
-  const int bodies = state_.bodies();
-  radii_.resize(bodies);
-  for (int k = 0; k < bodies; ++k) radii_[k] = state_.discs[k].radius;
-  cell_list_.find_pairs(state_.positions, radii_, options_.alert_distance, options_.period, pairs_);
+  const auto contactors = static_cast<int>(state_.contactors.size());
+  radii_.resize(contactors);
+  centres_.resize(contactors);
+  for (int c = 0; c < contactors; ++c) {
+    radii_[c] = state_.contactors[c].radius;
+    centres_[c] = state_.contactor_centre(c);
+  }
+  immobile_.resize(state_.bodies());
+  for (int k = 0; k < state_.bodies(); ++k) immobile_[k] = is_immobile(state_, k);
+  cell_list_.find_pairs(centres_, radii_, options_.alert_distance, options_.period, pairs_);
   keys_.clear();
-  for (const DiscPair& pair : pairs_) keys_.push_back({false, pair.a, pair.b, pair.image});
-  // Walls are few: every disc against every wall, O(N · walls).
-  for (int k = 0; k < bodies; ++k)
+  // Discs of one clump never touch each other, and two immobile bodies exchange no impulse
+  // (their relative motion is prescribed), so neither makes a contact.
+  const auto contact_possible = [&](int body_a, int body_b) {
+    return body_a != body_b && !(immobile_[body_a] && immobile_[body_b]);
+  };
+  for (const DiscPair& pair : pairs_)
+    if (contact_possible(state_.contactors[pair.a].body, state_.contactors[pair.b].body))
+      keys_.push_back({false, pair.a, pair.b, pair.image});
+  // Walls are few: every contactor against every wall, O(N · walls).
+  current_walls_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    current_walls_[w] = wall_at(static_cast<int>(w), state_.positions);
+  for (int c = 0; c < contactors; ++c) {
+    const bool body_immobile = immobile_[state_.contactors[c].body];
     for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
-      const double gap = (state_.positions[k] - walls_[w].point).dot(walls_[w].normal) - radii_[k];
-      if (gap <= options_.alert_distance) keys_.push_back({true, k, w, 0});
+      const Wall& wall = current_walls_[w];
+      if (body_immobile && (wall.body < 0 || immobile_[wall.body])) continue;
+      const double gap = (centres_[c] - wall.point).dot(wall.normal) - radii_[c];
+      if (gap <= options_.alert_distance) keys_.push_back({true, c, w, 0});
     }
+  }
   const ContactSet::Update update = contacts_.update(keys_);
   record.contacts = contacts_.size();
   record.added = update.added;
@@ -104,15 +141,22 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
   const int bodies = state_.bodies();
   const double h = options_.time_step;
   predicted_.resize(bodies);
+  predicted_angles_.resize(bodies);
   inverse_masses_.resize(bodies);
   free_velocities_.resize(bodies);
   for (int k = 0; k < bodies; ++k) {
     // q + (1 − θ) h v: the configuration where the θ-method evaluates frames and gaps.
     predicted_[k] =
         state_.positions[k] + (1.0 - options_.theta) * h * state_.velocities[k].head<2>();
+    predicted_angles_[k] = state_.angles[k] + (1.0 - options_.theta) * h * state_.velocities[k][2];
     inverse_masses_[k] = effective_inverse_mass(state_, k);
     free_velocities_[k] = free_velocity(state_, k, h);
   }
+  const auto predicted_centre = [&](int contactor) -> Eigen::Vector2d {
+    const Contactor& part = state_.contactors[contactor];
+    if (part.offset.isZero()) return predicted_[part.body];
+    return predicted_[part.body] + rotated(part.offset, predicted_angles_[part.body]);
+  };
   const auto contacts = contacts_.contacts();
   const std::size_t count = contacts.size();
   kinematics_.resize(count);
@@ -121,22 +165,40 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
   friction_.resize(count);
   for (std::size_t alpha = 0; alpha < count; ++alpha) {
     const ContactKey& key = contacts[alpha].key;
+    const Contactor& part_a = state_.contactors[key.a];
     ContactJacobian& jacobian = jacobians_[alpha];
-    jacobian.body_a = key.a;
+    jacobian.body_a = part_a.body;
+    ContactKinematics& kinematics = kinematics_[alpha];
     if (key.against_wall) {
-      kinematics_[alpha] = disc_wall_kinematics(predicted_[key.a], radii_[key.a], walls_[key.b]);
+      const Wall wall = wall_at(key.b, predicted_);
+      kinematics = disc_wall_kinematics(predicted_centre(key.a), radii_[key.a], wall);
       jacobian.body_b = kFixedBody;
+      if (wall.body >= 0) {
+        // The carrier translates the plane: its (v_x, v_y) projected on (n, t), no ω column.
+        jacobian.body_b = wall.body;
+        kinematics.block_b << wall.normal.x(), wall.normal.y(), 0.0, kinematics.tangent.x(),
+            kinematics.tangent.y(), 0.0;
+      }
       friction_[alpha] = options_.wall_friction;
     } else {
       // Across the seam b is seen at its image, so n, the contact point and b's lever arm
       // (x_c − x_b at the image) are those of the minimum-image pair.
-      Eigen::Vector2d centre_b = predicted_[key.b];
-      if (options_.period) centre_b.x() += key.image * *options_.period;
-      kinematics_[alpha] =
-          disc_disc_kinematics(predicted_[key.a], radii_[key.a], centre_b, radii_[key.b]);
-      jacobian.body_b = key.b;
+      const Contactor& part_b = state_.contactors[key.b];
+      const double shift = options_.period ? key.image * *options_.period : 0.0;
+      const Eigen::Vector2d centre_b = predicted_centre(key.b) + Eigen::Vector2d(shift, 0.0);
+      kinematics =
+          disc_disc_kinematics(predicted_centre(key.a), radii_[key.a], centre_b, radii_[key.b]);
+      jacobian.body_b = part_b.body;
       friction_[alpha] = options_.friction;
+      // A clump's contactor turns about the clump's centre of mass, not its own centre.
+      if (!part_b.offset.isZero())
+        kinematics.block_b =
+            contact_jacobian_block(kinematics.normal, kinematics.point - predicted_[part_b.body] -
+                                                          Eigen::Vector2d(shift, 0.0));
     }
+    if (!part_a.offset.isZero())
+      kinematics.block_a =
+          contact_jacobian_block(kinematics.normal, kinematics.point - predicted_[part_a.body]);
     jacobian.block_a = kinematics_[alpha].block_a;
     jacobian.block_b = kinematics_[alpha].block_b;
     gaps_[alpha] = kinematics_[alpha].gap;
@@ -172,10 +234,16 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
   start = Clock::now();
   const auto contacts = contacts_.contacts();
   if (contacts.empty()) {
+    problem_.reset();
     record.reason = "NO_CONTACTS";
   } else {
-    ContactProblem problem(2, shared_reference(delassus_), shared_reference(free_velocity_),
-                           friction_);
+    problem_.emplace(2, shared_reference(delassus_), shared_reference(free_velocity_), friction_);
+    ContactProblem& problem = *problem_;
+    problem.title = "Moreau-Jean step " + std::to_string(record.step);
+    problem.description = "2D contact problem of step " + std::to_string(record.step) +
+                          " (t = " + number(time_) + " s to " + number(time_ + h) +
+                          " s, h = " + number(h) + " s, theta = " + number(theta) + ", " +
+                          std::to_string(contacts.size()) + " contacts), SI units";
     PetscScalar* guess = nullptr;
     DELASSUS_PETSC(VecGetArray(impulse_, &guess));
     for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
@@ -191,12 +259,16 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
     record.reason = std::string(to_string(summary.reason));
     record.iterations = summary.iterations;
     record.error = summary.error;
-    if (!summary.usable())
+    if (!summary.usable()) {
+      std::string where;
+      if (failure_handler_) where = failure_handler_(problem, record.step);
       throw Error("step " + std::to_string(record.step) + " (t = " + number(time_ + h) + " s, " +
                   std::to_string(record.contacts) + " contacts): the contact solve did not " +
                   "converge: reason " + record.reason + ", error " + number(summary.error) +
                   " > tolerance " + number(summary.tolerance) + " after " +
-                  std::to_string(summary.iterations) + " iterations (" + summary.strategy + ")");
+                  std::to_string(summary.iterations) + " iterations (" + summary.strategy + ")" +
+                  (where.empty() ? "" : "; " + where));
+    }
   }
   record.seconds_solve = seconds_since(start);
 

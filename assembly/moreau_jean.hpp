@@ -42,8 +42,10 @@
 #include "assembly/delassus_assembly.hpp"
 #include "solvers/contact_solver.hpp"
 
+#include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,10 @@ struct StepRecord {
 
 class MoreauJeanStepper {
  public:
+  // Called with the problem of a step whose solve failed, before step() throws; what it returns
+  // ends the error message (e.g. where it wrote the problem for replay).
+  using FailureHandler = std::function<std::string(const ContactProblem& problem, int step)>;
+
   // Throws Error for an invalid state (BodyState::validate), h not positive, θ outside [0, 1],
   // a negative alert distance or μ, a wall whose normal is not unit. Sets the velocity of
   // blocked dofs to 0 and of velocity-driven dofs to their imposed value.
@@ -98,11 +104,21 @@ class MoreauJeanStepper {
   double time() const { return time_; }
   int steps() const { return steps_; }
 
+  void set_failure_handler(FailureHandler handler) { failure_handler_ = std::move(handler); }
+
+  // The contact problem of the last step (null when it had no contact) and its impulse r: after
+  // a step that returned, the converged solution; after one that threw, the problem that failed
+  // (for replay files) and an r not to be used.
+  const ContactProblem* last_problem() const { return problem_ ? &*problem_ : nullptr; }
+  Vec last_impulse() const { return impulse_; }
+
   // Gap of a contact key at the current configuration (minimum image for disc pairs).
   double current_gap(const ContactKey& key) const;
 
  private:
   void detect(StepRecord& record);
+  // Wall `index` with its carrier (if any) at `body_positions`.
+  Wall wall_at(int index, std::span<const Eigen::Vector2d> body_positions) const;
   void assemble(StepRecord& record);
 
   BodyState state_;
@@ -117,8 +133,12 @@ class MoreauJeanStepper {
   ContactSet contacts_;
   bool pattern_valid_ = false;
 
+  std::vector<Eigen::Vector2d> centres_;  // of the contactors, at q
+  std::vector<double> radii_;             // of the contactors
+  std::vector<char> immobile_;            // per body
+  std::vector<Wall> current_walls_;       // at q
   std::vector<Eigen::Vector2d> predicted_;
-  std::vector<double> radii_;
+  std::vector<double> predicted_angles_;
   std::vector<DiscVector> inverse_masses_;
   std::vector<DiscVector> free_velocities_;
   std::vector<ContactKinematics> kinematics_;
@@ -131,6 +151,8 @@ class MoreauJeanStepper {
   OwnedMat delassus_;
   OwnedVec free_velocity_;
   OwnedVec impulse_;
+  std::optional<ContactProblem> problem_;
+  FailureHandler failure_handler_;
 };
 
 }  // namespace delassus

@@ -1,5 +1,6 @@
 #include "problems/disc_packing.hpp"
 
+#include "assembly/cell_list.hpp"
 #include "solvers/error.hpp"
 
 #include <algorithm>
@@ -35,6 +36,16 @@ void check_parameters(const DiscPackingParameters& p) {
   if (!(std::isfinite(p.box_width) && p.box_width >= 1.0 + p.polydispersity))
     fail("box_width = " + std::to_string(p.box_width) +
          " mean diameters must hold the largest disc (>= 1 + polydispersity)");
+  if (p.periodic) {
+    // The stepper's cell list needs 3 cells of (max diameter + alert distance) across L.
+    const double period = 2.0 * p.box_width;  // in R̄
+    const double cell = 2.0 * (1.0 + p.polydispersity) + p.alert_distance;
+    if (std::floor(period / cell) < 3.0)
+      fail("box_width = " + std::to_string(p.box_width) +
+           " mean diameters is too short a period: a periodic packing needs >= 3 (1 + "
+           "polydispersity) + 1.5 alert_distance = " +
+           std::to_string(1.5 * cell) + " (3 cells of max diameter + alert distance)");
+  }
 }
 
 // Uniform in [0, 1) from the top 53 bits: std::mt19937_64's output is fixed by the standard,
@@ -48,15 +59,29 @@ class UniformStream {
   std::mt19937_64 engine_;
 };
 
+// A placed disc as an obstacle: disc k at its image x_k + image · L (image 0 in a box).
+struct Obstacle {
+  int disc = -1;  // −1: none (the floor, or still falling)
+  int image = 0;
+  bool operator==(const Obstacle&) const = default;
+};
+
 // Placed discs, binned in vertical columns so a falling or rolling disc only looks at its
-// neighbourhood. (A generation-time helper, not the scene's cell list.)
+// neighbourhood. (A generation-time helper, not the scene's cell list.) When periodic, the
+// columns tile [0, L) (each at least a max diameter wide) and a query range that crosses the
+// seam visits the columns beyond it at the image that lies in the range, so the moving disc
+// keeps one continuous abscissa and meets its neighbours across the seam where they are.
 class Deposition {
  public:
-  Deposition(double width, double max_radius, std::size_t capacity)
+  Deposition(double width, double max_radius, std::size_t capacity, bool periodic)
       : width_(width),
         max_radius_(max_radius),
-        column_width_(2.0 * max_radius),
-        columns_(static_cast<std::size_t>(std::max(1.0, std::ceil(width / column_width_)))) {
+        periodic_(periodic),
+        column_width_(periodic ? width / std::max(1.0, std::floor(width / (2.0 * max_radius)))
+                               : 2.0 * max_radius),
+        columns_(
+            static_cast<std::size_t>(std::max(1.0, periodic ? std::round(width / column_width_)
+                                                            : std::ceil(width / column_width_)))) {
     centres_.reserve(capacity);
     radii_.reserve(capacity);
   }
@@ -66,13 +91,13 @@ class Deposition {
   // Drops a disc of radius r at abscissa x, lets it come to rest, and places it there.
   void drop(double x, double r) {
     Eigen::Vector2d p(x, top_ + 2.0 * r);
-    int support = -1;  // the disc rolled on; −1 while falling
-    int left = -1;     // the disc just rolled off, which a vertical fall only grazes
+    Obstacle support;  // the disc rolled on; none while falling
+    Obstacle left;     // the disc just rolled off, which a vertical fall only grazes
     constexpr int kMaxMoves = 10000;
     for (int move = 0; move < kMaxMoves; ++move) {
-      if (support < 0) {
+      if (support.disc < 0) {
         support = fall(p, r, left);
-        if (support < 0) return place(p, r);  // on the floor
+        if (support.disc < 0) return place(p, r);  // on the floor
         continue;
       }
       const Roll roll = roll_on(support, p, r);
@@ -83,13 +108,13 @@ class Deposition {
           return place(p, r);
         case RollEnd::fall_off:
           left = support;
-          support = -1;
+          support = Obstacle{};
           break;
         case RollEnd::disc: {
           // Entering the second disc while moving towards +s means the upward vertical lies in
           // the cone of the two normals iff the second centre is ahead of or below the disc's.
-          const double s = p.x() >= centres_[support].x() ? 1.0 : -1.0;
-          if (s * (p.x() - centres_[roll.disc].x()) <= 0.0) return place(p, r);
+          const double s = p.x() >= centre(support).x() ? 1.0 : -1.0;
+          if (s * (p.x() - centre(roll.disc).x()) <= 0.0) return place(p, r);
           support = roll.disc;
           break;
         }
@@ -104,32 +129,50 @@ class Deposition {
   struct Roll {
     RollEnd end;
     Eigen::Vector2d point;
-    int disc;  // the disc touched, for RollEnd::disc
+    Obstacle disc;  // the disc touched, for RollEnd::disc
   };
 
-  // Calls visit(k) for every placed disc whose centre abscissa may lie in [low, high].
+  // The centre of an obstacle at its image (in a box, the centre itself, bit for bit).
+  Eigen::Vector2d centre(const Obstacle& obstacle) const {
+    if (!periodic_) return centres_[obstacle.disc];
+    return centres_[obstacle.disc] + Eigen::Vector2d(obstacle.image * width_, 0.0);
+  }
+
+  // Calls visit(obstacle) for every placed disc whose centre abscissa (at the image visited)
+  // may lie in [low, high].
   template <typename Visit>
   void for_each_near(double low, double high, Visit visit) const {
-    const auto column = [this](double x) {
-      const auto last = static_cast<long>(columns_.size()) - 1;
-      return std::clamp(static_cast<long>(std::floor(x / column_width_)), 0L, last);
+    const auto columns = static_cast<long>(columns_.size());
+    if (periodic_) {
+      const auto first = static_cast<long>(std::floor(low / column_width_));
+      const auto last = static_cast<long>(std::floor(high / column_width_));
+      for (long c = first; c <= last; ++c) {
+        const long wrapped = ((c % columns) + columns) % columns;
+        const auto image = static_cast<int>((c - wrapped) / columns);
+        for (const int k : columns_[wrapped]) visit(Obstacle{k, image});
+      }
+      return;
+    }
+    const auto column = [this, columns](double x) {
+      return std::clamp(static_cast<long>(std::floor(x / column_width_)), 0L, columns - 1);
     };
     for (long c = column(low); c <= column(high); ++c)
-      for (const int k : columns_[c]) visit(k);
+      for (const int k : columns_[c]) visit(Obstacle{k, 0});
   }
 
   // Falls vertically from p (never past the floor); returns the disc it lands on, or −1 for
   // the floor. Obstacles touching p within rounding count as hit, so none is tunnelled through.
-  int fall(Eigen::Vector2d& p, double r, int ignored) const {
+  Obstacle fall(Eigen::Vector2d& p, double r, const Obstacle& ignored) const {
     const double tolerance = 1e-9 * r;
     double landing = r;
-    int hit = -1;
-    for_each_near(p.x() - r - max_radius_, p.x() + r + max_radius_, [&](int k) {
+    Obstacle hit;
+    for_each_near(p.x() - r - max_radius_, p.x() + r + max_radius_, [&](const Obstacle& k) {
       if (k == ignored) return;
-      const double dx = p.x() - centres_[k].x();
-      const double reach = r + radii_[k];
+      const Eigen::Vector2d c = centre(k);
+      const double dx = p.x() - c.x();
+      const double reach = r + radii_[k.disc];
       if (dx * dx >= reach * reach) return;
-      const double y = centres_[k].y() + std::sqrt(reach * reach - dx * dx);
+      const double y = c.y() + std::sqrt(reach * reach - dx * dx);
       if (y <= p.y() + tolerance && y > landing) {
         landing = y;
         hit = k;
@@ -141,15 +184,15 @@ class Deposition {
 
   // Rolls from p on disc j, away from its top (towards s = sign(p_x − x_j)), to the first event.
   // The centre follows x_j + D (s sin φ, cos φ), D = r + R_j, φ from φ0 up to π/2.
-  Roll roll_on(int j, const Eigen::Vector2d& p, double r) const {
-    const Eigen::Vector2d c = centres_[j];
-    const double reach = r + radii_[j];
+  Roll roll_on(const Obstacle& j, const Eigen::Vector2d& p, double r) const {
+    const Eigen::Vector2d c = centre(j);
+    const double reach = r + radii_[j.disc];
     const double s = p.x() >= c.x() ? 1.0 : -1.0;
     const double phi0 = std::atan2(s * (p.x() - c.x()), p.y() - c.y());
-    if (phi0 >= kHalfPi) return {RollEnd::fall_off, p, -1};  // already level with the centre
+    if (phi0 >= kHalfPi) return {RollEnd::fall_off, p, {}};  // already level with the centre
     constexpr double kAngleTolerance = 1e-12;
     const double earliest = phi0 - kAngleTolerance;
-    Roll best{RollEnd::fall_off, Eigen::Vector2d(c.x() + s * reach, c.y()), -1};
+    Roll best{RollEnd::fall_off, Eigen::Vector2d(c.x() + s * reach, c.y()), {}};
     double best_phi = kHalfPi;
 
     if (r >= c.y()) {  // the arc reaches down to y = r
@@ -159,10 +202,10 @@ class Deposition {
         const double dy = r - c.y();
         best = {RollEnd::floor,
                 Eigen::Vector2d(c.x() + s * std::sqrt(std::max(0.0, reach * reach - dy * dy)), r),
-                -1};
+                {}};
       }
     }
-    {
+    if (!periodic_) {
       const double wall_x = s > 0.0 ? width_ - r : r;
       const double sine = s * (wall_x - c.x()) / reach;
       if (sine <= 1.0) {
@@ -173,16 +216,17 @@ class Deposition {
           best = {
               RollEnd::wall,
               Eigen::Vector2d(wall_x, c.y() + std::sqrt(std::max(0.0, reach * reach - dx * dx))),
-              -1};
+              {}};
         }
       }
     }
     const double span = reach + r + max_radius_;
-    for_each_near(c.x() - span, c.x() + span, [&](int k) {
+    for_each_near(c.x() - span, c.x() + span, [&](const Obstacle& k) {
       if (k == j) return;
-      const Eigen::Vector2d to_k = centres_[k] - c;
+      const Eigen::Vector2d centre_k = centre(k);
+      const Eigen::Vector2d to_k = centre_k - c;
       const double distance = to_k.norm();
-      const double other_reach = r + radii_[k];
+      const double other_reach = r + radii_[k.disc];
       if (distance >= reach + other_reach || distance <= std::abs(reach - other_reach)) return;
       // Intersections of the circles |x − c| = D and |x − x_k| = r + R_k.
       const double along =
@@ -197,7 +241,7 @@ class Deposition {
         // Only where the motion enters disc k; where it leaves k (the disc just rolled off),
         // it is no obstacle.
         const Eigen::Vector2d motion(s * std::cos(phi), -std::sin(phi));
-        if (motion.dot(q - centres_[k]) >= 0.0) continue;
+        if (motion.dot(q - centre_k) >= 0.0) continue;
         best_phi = phi;
         best = {RollEnd::disc, q, k};
       }
@@ -205,7 +249,11 @@ class Deposition {
     return best;
   }
 
-  void place(const Eigen::Vector2d& p, double r) {
+  void place(Eigen::Vector2d p, double r) {
+    if (periodic_) {
+      p.x() -= width_ * std::floor(p.x() / width_);
+      if (!(p.x() < width_)) p.x() = 0.0;  // rounding can give exactly L
+    }
     const auto index = static_cast<int>(centres_.size());
     centres_.push_back(p);
     radii_.push_back(r);
@@ -217,12 +265,49 @@ class Deposition {
 
   double width_;
   double max_radius_;
+  bool periodic_;
   double column_width_;
   std::vector<std::vector<int>> columns_;
   std::vector<Eigen::Vector2d> centres_;
   std::vector<double> radii_;
   double top_ = 0.0;
 };
+
+// Orders contacts by body a, walls before discs, then body b and image.
+void sort_contacts(std::vector<PackingContact>& contacts) {
+  std::sort(contacts.begin(), contacts.end(), [](const PackingContact& a, const PackingContact& b) {
+    return std::make_tuple(a.disc, !a.against_wall, a.other, a.image) <
+           std::make_tuple(b.disc, !b.against_wall, b.other, b.image);
+  });
+}
+
+// Every pair with a gap below the alert distance of a periodic packing: the cell list of the
+// stepper (minimum image), kept to the strict "below" of the box variant.
+std::vector<PackingContact> detect_periodic_contacts(const DiscPacking& packing) {
+  const auto count = static_cast<int>(packing.discs.size());
+  std::vector<double> radii(packing.discs.size());
+  for (int k = 0; k < count; ++k) radii[k] = packing.discs[k].radius;
+  std::vector<PackingContact> contacts;
+  for (int i = 0; i < count; ++i)
+    for (int w = 0; w < static_cast<int>(packing.walls.size()); ++w) {
+      const Wall& wall = packing.walls[w];
+      if ((packing.centres[i] - wall.point).dot(wall.normal) - radii[i] < packing.alert_distance)
+        contacts.push_back({i, w, true, 0});
+    }
+  CellList cells;
+  std::vector<DiscPair> pairs;
+  cells.find_pairs(packing.centres, radii, packing.alert_distance, packing.period, pairs);
+  for (const DiscPair& pair : pairs) {
+    // The cell list sees b at x_b + s L from a; seen from b (the later deposited, body a of
+    // the contact), a is at x_a − s L.
+    Eigen::Vector2d branch = packing.centres[pair.b] - packing.centres[pair.a];
+    branch.x() += pair.image * *packing.period;
+    if (branch.norm() - radii[pair.a] - radii[pair.b] < packing.alert_distance)
+      contacts.push_back({pair.b, pair.a, false, -pair.image});
+  }
+  sort_contacts(contacts);
+  return contacts;
+}
 
 // Every pair with a gap below `alert`, by sort and sweep along x.
 std::vector<PackingContact> detect_contacts(const DiscPacking& packing) {
@@ -242,7 +327,7 @@ std::vector<PackingContact> detect_contacts(const DiscPacking& packing) {
     const double r = packing.discs[i].radius;
     for (int w = 0; w < static_cast<int>(packing.walls.size()); ++w) {
       const Wall& wall = packing.walls[w];
-      if ((x - wall.point).dot(wall.normal) - r < alert) contacts.push_back({i, w, true});
+      if ((x - wall.point).dot(wall.normal) - r < alert) contacts.push_back({i, w, true, 0});
     }
   }
   for (int u = 0; u < count; ++u) {
@@ -253,13 +338,10 @@ std::vector<PackingContact> detect_contacts(const DiscPacking& packing) {
       if (packing.centres[j].x() - packing.centres[i].x() > reach) break;
       const double gap = (packing.centres[i] - packing.centres[j]).norm() -
                          packing.discs[i].radius - packing.discs[j].radius;
-      if (gap < alert) contacts.push_back({std::max(i, j), std::min(i, j), false});
+      if (gap < alert) contacts.push_back({std::max(i, j), std::min(i, j), false, 0});
     }
   }
-  std::sort(contacts.begin(), contacts.end(), [](const PackingContact& a, const PackingContact& b) {
-    return std::make_tuple(a.disc, !a.against_wall, a.other) <
-           std::make_tuple(b.disc, !b.against_wall, b.other);
-  });
+  sort_contacts(contacts);
   return contacts;
 }
 
@@ -272,22 +354,30 @@ DiscPacking generate_disc_packing(const DiscPackingParameters& parameters) {
   DiscPacking packing;
   packing.box_width = parameters.box_width * 2.0 * mean;
   packing.alert_distance = parameters.alert_distance * mean;
-  packing.walls = {Wall{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitY()},
-                   Wall{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitX()},
-                   Wall{Eigen::Vector2d(packing.box_width, 0.0), -Eigen::Vector2d::UnitX()}};
+  packing.walls = {Wall{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitY()}};
+  if (parameters.periodic)
+    packing.period = packing.box_width;
+  else
+    packing.walls.insert(
+        packing.walls.end(),
+        {Wall{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitX()},
+         Wall{Eigen::Vector2d(packing.box_width, 0.0), -Eigen::Vector2d::UnitX()}});
 
   UniformStream uniform(parameters.seed);
   Deposition deposition(packing.box_width, mean + spread,
-                        static_cast<std::size_t>(parameters.discs));
+                        static_cast<std::size_t>(parameters.discs), parameters.periodic);
   packing.discs.reserve(static_cast<std::size_t>(parameters.discs));
   for (int k = 0; k < parameters.discs; ++k) {
     const double radius = mean + spread * (2.0 * uniform.next() - 1.0);
-    const double x = radius + (packing.box_width - 2.0 * radius) * uniform.next();
+    const double u = uniform.next();
+    const double x = parameters.periodic ? packing.box_width * u
+                                         : radius + (packing.box_width - 2.0 * radius) * u;
     deposition.drop(x, radius);
     packing.discs.push_back(make_disc(radius, parameters.density, parameters.depth));
   }
   packing.centres = deposition.centres();
-  packing.contacts = detect_contacts(packing);
+  packing.contacts =
+      parameters.periodic ? detect_periodic_contacts(packing) : detect_contacts(packing);
   return packing;
 }
 
@@ -297,10 +387,15 @@ std::vector<ContactKinematics> packing_contact_kinematics(const DiscPacking& pac
   for (const PackingContact& contact : packing.contacts) {
     const Eigen::Vector2d& x = packing.centres[contact.disc];
     const double r = packing.discs[contact.disc].radius;
-    kinematics.push_back(contact.against_wall
-                             ? disc_wall_kinematics(x, r, packing.walls[contact.other])
-                             : disc_disc_kinematics(x, r, packing.centres[contact.other],
-                                                    packing.discs[contact.other].radius));
+    if (contact.against_wall) {
+      kinematics.push_back(disc_wall_kinematics(x, r, packing.walls[contact.other]));
+      continue;
+    }
+    // Across the seam b is taken at its image, so the frame and b's lever arm are those of
+    // the minimum-image pair (as in the stepper, assembly/moreau_jean.cpp).
+    Eigen::Vector2d other = packing.centres[contact.other];
+    if (packing.period) other.x() += contact.image * *packing.period;
+    kinematics.push_back(disc_disc_kinematics(x, r, other, packing.discs[contact.other].radius));
   }
   return kinematics;
 }
@@ -331,7 +426,8 @@ std::vector<int> packing_top_layer(const DiscPacking& packing,
     double highest = -std::numeric_limits<double>::infinity();
     int top = -1;
     for (std::size_t k = 0; k < packing.discs.size(); ++k) {
-      const double dx = x - packing.centres[k].x();
+      double dx = x - packing.centres[k].x();
+      if (packing.period) dx -= *packing.period * std::round(dx / *packing.period);
       const double r = packing.discs[k].radius;
       if (dx * dx >= r * r) continue;
       const double y = packing.centres[k].y() + std::sqrt(r * r - dx * dx);
@@ -399,13 +495,16 @@ ContactProblem assemble_packing_problem(const DiscPacking& packing,
   description << "Sequential deposition (drop and roll) of " << packing.discs.size()
               << " discs of radius " << parameters.mean_radius << " m +/- "
               << 100.0 * parameters.polydispersity << " % (uniform), depth " << parameters.depth
-              << " m, density " << parameters.density << " kg/m^3, in a box of width "
-              << packing.box_width << " m (floor and two side walls). At rest, under gravity "
-              << parameters.gravity << " m/s^2 and an extra downward load of "
-              << parameters.top_load << " packing weights shared by the " << loaded
-              << " discs of the top layer. " << packing.contacts.size() << " contacts ("
-              << wall_contacts << " with walls) within an alert distance of "
-              << packing.alert_distance << " m; mu = " << parameters.friction
+              << " m, density " << parameters.density << " kg/m^3, "
+              << (packing.period ? "periodic in x of period " : "in a box of width ")
+              << packing.box_width
+              << (packing.period ? " m (floor only). " : " m (floor and two side walls). ")
+              << "At rest, under gravity " << parameters.gravity
+              << " m/s^2 and an extra downward load of " << parameters.top_load
+              << " packing weights shared by the " << loaded << " discs of the top layer. "
+              << packing.contacts.size() << " contacts (" << wall_contacts
+              << " with walls) within an alert distance of " << packing.alert_distance
+              << " m; mu = " << parameters.friction
               << "; one Moreau-Jean step h = " << parameters.time_step
               << " s. SI units: r in N s, u in m/s.";
   problem.title = title.str();

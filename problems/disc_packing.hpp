@@ -23,6 +23,24 @@
 // Contacts are then every disc–disc and disc–wall pair whose gap is below the alert distance
 // (1e-3 of the mean radius by default): the touching pairs of the deposition, plus the few near
 // misses, which enter q with their gap term max(g, 0)/h.
+//
+// Periodic variant (DiscPackingParameters::periodic): no side walls, a floor only, and x
+// periodic of period L = box_width · 2R̄, the way a wide bed is sampled by one cell of it
+// (issue 4: the dynamics benchmark and the periodic validation scenes). Drop abscissae are
+// uniform in [0, L); a falling or rolling disc follows one continuous (unwrapped) path and sees
+// every placed disc at each of its images x_k + j L near that path, so it can land or rest on a
+// neighbour across the seam. Placed centres are stored wrapped into [0, L). A disc–disc contact
+// then carries the image j of its body b (PackingContact::image): the branch vector is
+// x_a − (x_b + j L e_x), the minimum image. The same random stream is drawn (two numbers per
+// disc), and the box variant is untouched: its packings are bit for bit those of before.
+// L must hold 3 cells of (max diameter + alert distance), as the cell list of the stepper
+// requires (assembly/cell_list.hpp), so a disc touches at most one image of another.
+// Cost: a falling or rolling disc scans a few columns of ≈ height / 2R̄ discs each, so a bed
+// about as high as wide costs O(N^1.5): 64 000 discs in 1.8–2.7 s on the shared 2-core machine
+// (docs/dynamics-benchmark.md). Each disc is stable on its supports taken as fixed; the bed as a
+// whole is a frictional equilibrium only for μ large enough: under gravity in the stepper a
+// 200-disc periodic bed stays at rest at μ = 1, while at μ = 0.3 a few discs slip
+// (tests/test_periodic_packing.cpp).
 
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/delassus_assembly.hpp"
@@ -32,6 +50,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace delassus {
@@ -51,9 +70,11 @@ struct DiscPackingParameters {
   double box_width = 40.0;       // between the side walls, in mean diameters 2R̄
   double alert_distance = 1e-3;  // a pair is a contact when its gap is below this, in R̄
   std::uint64_t seed = 1;
+  // x periodic of period box_width · 2R̄ instead of side walls (see the header comment).
+  bool periodic = false;
 };
 
-// Indices of DiscPacking::walls.
+// Indices of DiscPacking::walls (a periodic packing has the floor only).
 inline constexpr int kFloorWall = 0;
 inline constexpr int kLeftWall = 1;
 inline constexpr int kRightWall = 2;
@@ -64,16 +85,18 @@ struct PackingContact {
   int disc = 0;               // body a
   int other = 0;              // body b: a disc, or a wall index when against_wall
   bool against_wall = false;  // b is fixed
+  int image = 0;              // periodic packing: b is seen at x_b + image · L e_x; else 0
   bool operator==(const PackingContact&) const = default;
 };
 
 struct DiscPacking {
-  double box_width = 0.0;       // m, the side walls are x = 0 and x = box_width
-  double alert_distance = 0.0;  // m
-  std::vector<Disc> discs;      // in deposition order
+  double box_width = 0.0;        // m, the side walls are x = 0 and x = box_width; or the period L
+  double alert_distance = 0.0;   // m
+  std::optional<double> period;  // L, m, when x is periodic (then centres x ∈ [0, L))
+  std::vector<Disc> discs;       // in deposition order
   std::vector<Eigen::Vector2d> centres;
-  std::vector<Wall> walls;               // floor y = 0, left wall, right wall
-  std::vector<PackingContact> contacts;  // by body a, then walls before discs, then body b
+  std::vector<Wall> walls;               // floor y = 0, left wall, right wall; or the floor only
+  std::vector<PackingContact> contacts;  // by body a, then walls before discs, then body b, image
 };
 
 // The deposition above. Throws Error for parameters out of range, or if a disc does not come

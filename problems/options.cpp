@@ -15,6 +15,12 @@ std::optional<std::string> string_option(const char* name) {
   return std::string(value);
 }
 
+bool flag_option(const char* name) {
+  PetscBool set = PETSC_FALSE;
+  DELASSUS_PETSC(PetscOptionsHasName(nullptr, nullptr, name, &set));
+  return set;
+}
+
 bool help_requested() {
   PetscBool help = PETSC_FALSE, short_help = PETSC_FALSE;
   DELASSUS_PETSC(PetscOptionsHasName(nullptr, nullptr, "-help", &help));

@@ -11,6 +11,9 @@ namespace delassus {
 // Throws Error if it is given without a value.
 std::optional<std::string> string_option(const char* name);
 
+// True when the flag option `name` is given (PetscOptionsHasName).
+bool flag_option(const char* name);
+
 // True when -help (or -h) is on the command line or in an options file.
 bool help_requested();
 

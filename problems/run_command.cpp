@@ -1,12 +1,18 @@
-// delassus run -scene drop|incline|column|chain [-steps N] [-dt h] [-theta θ] [scene options]
+// delassus run -scene drop|incline|column|chain|packing [-steps N] [-dt h] [-theta θ] [scene
+// options]
+// [-output RUN.h5 [-output_every K]] [-cs_dump_steps a:b:k [-cs_dump_prefix P]]
 // [-cs_… solver options]: runs a validation scene of the NSCD time stepper
 // (problems/validation/validation_scenes.hpp) and prints one summary line with the measured value
 // next to the analytic one, then where the time went (detect / assemble / solve / update).
-// A step whose contact solve does not converge stops the run with an error (exit status 1).
-// Not yet: -output RUN.h5 and -cs_dump_steps (issue 4, later).
+// -output writes the run's HDF5 file (problems/run_output.hpp); -cs_dump_steps writes the
+// contact problems of those steps (problems/problem_dumps.hpp).
+// A step whose contact solve does not converge stops the run with an error (exit status 1),
+// after writing its problem to P-failed-<step>.hdf5 for replay; no -output file is left.
 
 #include "problems/commands.hpp"
 #include "problems/options.hpp"
+#include "problems/problem_dumps.hpp"
+#include "problems/run_output.hpp"
 #include "problems/validation/validation_scenes.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
@@ -14,18 +20,38 @@
 #include <petscsys.h>
 
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace delassus {
 
 namespace {
 
+struct RunFiles {
+  std::optional<std::string> output;
+  int output_every = 0;  // 0: snapshots before the first and after the last step only
+  std::optional<std::string> dump_steps_text;
+  std::string dump_prefix;  // default: the scene's name
+};
+
 struct RunOptions {
   std::string scene;
+  RunFiles files;
   DropParameters drop;
   InclineParameters incline;
   ColumnParameters column;
   ChainParameters chain;
+  PackingSceneParameters packing;
+
+  // The stepping of the scene named by -scene (drop's for an unknown name, refused later).
+  SceneStepping& stepping_of_scene() {
+    if (scene == "incline") return incline.stepping;
+    if (scene == "column") return column.stepping;
+    if (scene == "chain") return chain.stepping;
+    if (scene == "packing") return packing.stepping;
+    return drop.stepping;
+  }
 };
 
 // PetscOptionsReal/Int expand to calls on `PetscOptionsObject`, the block's state, so helpers
@@ -48,6 +74,23 @@ PetscErrorCode int_option(PetscOptionItems* PetscOptionsObject, const char* name
   PetscFunctionReturn(0);
 }
 
+// -<scene>_radius, -<scene>_density, -<scene>_depth and -<scene>_friction of a scene's discs.
+PetscErrorCode disc_options(PetscOptionItems* PetscOptionsObject, const std::string& scene,
+                            double* radius, double* density, double* depth, double* friction) {
+  PetscFunctionBeginUser;
+  const auto option = [&](const char* name, const char* what, double* value) {
+    const std::string full = "-" + scene + "_" + name;
+    const std::string help = scene + ": " + what;
+    return real_option(PetscOptionsObject, full.c_str(), help.c_str(), value);
+  };
+  PetscCall(
+      option("radius", scene == "packing" ? "mean disc radius, m" : "disc radius, m", radius));
+  PetscCall(option("density", "density, kg/m^3", density));
+  PetscCall(option("depth", "out-of-plane depth, m", depth));
+  PetscCall(option("friction", "friction coefficient", friction));
+  PetscFunctionReturn(0);
+}
+
 // The scene's stepping: -steps/-dt/-theta with the scene's own defaults.
 PetscErrorCode stepping_options(PetscOptionItems* PetscOptionsObject, SceneStepping* stepping) {
   PetscFunctionBeginUser;
@@ -65,69 +108,72 @@ PetscErrorCode read_run_options(RunOptions* options) {
   char scene[64] = "drop";
   PetscBool set = PETSC_FALSE;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Run a validation scene of NSCD dynamics", "run");
-  PetscCall(PetscOptionsString("-scene", "Scene: drop, incline, column or chain", "run", scene,
-                               scene, sizeof scene, &set));
+  PetscCall(PetscOptionsString("-scene", "Scene: drop, incline, column, chain or packing", "run",
+                               scene, scene, sizeof scene, &set));
   options->scene = scene;
-  SceneStepping* stepping = &options->drop.stepping;
-  if (options->scene == "incline") stepping = &options->incline.stepping;
-  if (options->scene == "column") stepping = &options->column.stepping;
-  if (options->scene == "chain") stepping = &options->chain.stepping;
-  PetscCall(stepping_options(PetscOptionsObject, stepping));
+  PetscCall(stepping_options(PetscOptionsObject, &options->stepping_of_scene()));
+
+  char text[PETSC_MAX_PATH_LEN] = "";
+  PetscCall(PetscOptionsString("-output", "HDF5 file of the run: step records and snapshots", "run",
+                               text, text, sizeof text, &set));
+  if (set) options->files.output = text;
+  PetscCall(int_option(PetscOptionsObject, "-output_every",
+                       "A snapshot every K steps in -output (0: first and last only)",
+                       &options->files.output_every));
+  text[0] = '\0';
+  PetscCall(PetscOptionsString(
+      "-cs_dump_steps", "Write the contact problems of steps FIRST:LAST:STRIDE to fclib files",
+      "run", text, text, sizeof text, &set));
+  if (set) options->files.dump_steps_text = text;  // parsed after the block: it may throw
+  std::snprintf(text, sizeof text, "%s", options->scene.c_str());
+  PetscCall(PetscOptionsString("-cs_dump_prefix", "Dumped problems go to PREFIX-<step>.hdf5", "run",
+                               text, text, sizeof text, &set));
+  options->files.dump_prefix = text;
 
   DropParameters& drop = options->drop;
+  PetscCall(disc_options(PetscOptionsObject, "drop", &drop.radius, &drop.density, &drop.depth,
+                         &drop.friction));
   PetscCall(real_option(PetscOptionsObject, "-drop_height", "drop: initial gap above the floor, m",
                         &drop.height));
-  PetscCall(real_option(PetscOptionsObject, "-drop_radius", "drop: disc radius, m", &drop.radius));
-  PetscCall(
-      real_option(PetscOptionsObject, "-drop_density", "drop: density, kg/m^3", &drop.density));
-  PetscCall(
-      real_option(PetscOptionsObject, "-drop_depth", "drop: out-of-plane depth, m", &drop.depth));
   PetscCall(
       real_option(PetscOptionsObject, "-drop_gravity", "drop: gravity, m/s^2", &drop.gravity));
-  PetscCall(real_option(PetscOptionsObject, "-drop_friction", "drop: friction coefficient",
-                        &drop.friction));
 
   InclineParameters& incline = options->incline;
+  PetscCall(disc_options(PetscOptionsObject, "incline", &incline.radius, &incline.density,
+                         &incline.depth, &incline.friction));
   PetscCall(real_option(PetscOptionsObject, "-incline_angle",
                         "incline: slope angle, degrees in (0, 90)", &incline.angle_degrees));
-  PetscCall(real_option(PetscOptionsObject, "-incline_friction", "incline: friction coefficient",
-                        &incline.friction));
-  PetscCall(real_option(PetscOptionsObject, "-incline_radius", "incline: disc radius, m",
-                        &incline.radius));
-  PetscCall(real_option(PetscOptionsObject, "-incline_density", "incline: density, kg/m^3",
-                        &incline.density));
-  PetscCall(real_option(PetscOptionsObject, "-incline_depth", "incline: out-of-plane depth, m",
-                        &incline.depth));
   PetscCall(real_option(PetscOptionsObject, "-incline_gravity", "incline: gravity, m/s^2",
                         &incline.gravity));
 
   ColumnParameters& column = options->column;
+  PetscCall(disc_options(PetscOptionsObject, "column", &column.radius, &column.density,
+                         &column.depth, &column.friction));
   PetscCall(
       int_option(PetscOptionsObject, "-column_discs", "column: number of discs", &column.discs));
-  PetscCall(
-      real_option(PetscOptionsObject, "-column_radius", "column: disc radius, m", &column.radius));
-  PetscCall(real_option(PetscOptionsObject, "-column_density", "column: density, kg/m^3",
-                        &column.density));
-  PetscCall(real_option(PetscOptionsObject, "-column_depth", "column: out-of-plane depth, m",
-                        &column.depth));
   PetscCall(real_option(PetscOptionsObject, "-column_gravity", "column: gravity, m/s^2",
                         &column.gravity));
-  PetscCall(real_option(PetscOptionsObject, "-column_friction", "column: friction coefficient",
-                        &column.friction));
 
   ChainParameters& chain = options->chain;
+  PetscCall(disc_options(PetscOptionsObject, "chain", &chain.radius, &chain.density, &chain.depth,
+                         &chain.friction));
   PetscCall(int_option(PetscOptionsObject, "-chain_discs",
                        "chain: discs at rest (the striker is one more)", &chain.discs));
   PetscCall(real_option(PetscOptionsObject, "-chain_velocity", "chain: striker velocity, m/s",
                         &chain.velocity));
+  PackingSceneParameters& packing = options->packing;
+  PetscCall(disc_options(PetscOptionsObject, "packing", &packing.mean_radius, &packing.density,
+                         &packing.depth, &packing.friction));
   PetscCall(
-      real_option(PetscOptionsObject, "-chain_radius", "chain: disc radius, m", &chain.radius));
-  PetscCall(
-      real_option(PetscOptionsObject, "-chain_density", "chain: density, kg/m^3", &chain.density));
-  PetscCall(real_option(PetscOptionsObject, "-chain_depth", "chain: out-of-plane depth, m",
-                        &chain.depth));
-  PetscCall(real_option(PetscOptionsObject, "-chain_friction", "chain: friction coefficient",
-                        &chain.friction));
+      int_option(PetscOptionsObject, "-packing_discs", "packing: number of discs", &packing.discs));
+  PetscCall(real_option(PetscOptionsObject, "-packing_width", "packing: period L in mean diameters",
+                        &packing.width));
+  PetscCall(real_option(PetscOptionsObject, "-packing_polydispersity",
+                        "packing: radii uniform in R (1 -/+ p)", &packing.polydispersity));
+  PetscCall(real_option(PetscOptionsObject, "-packing_force", "packing: force F on the platen, N",
+                        &packing.force));
+  PetscCall(int_option(PetscOptionsObject, "-packing_seed", "packing: seed of the deposition",
+                       &packing.seed));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -140,6 +186,79 @@ void print_totals(const RunTotals& totals) {
       totals.seconds_assemble, totals.seconds_solve, totals.seconds_update);
 }
 
+// Writes -output and the problem dumps from the scene's observer.
+class RunRecorder {
+ public:
+  // `steps`: the scene's number of steps (its last one gets a snapshot).
+  RunRecorder(const RunFiles& files, RunDescription description, int steps)
+      : files_(files),
+        steps_(steps),
+        description_(std::move(description)),
+        dumps_(files.dump_steps_text
+                   ? std::optional(parse_step_range(*files.dump_steps_text, "-cs_dump_steps"))
+                   : std::nullopt,
+               files.dump_prefix) {
+    if (files.output_every < 0)
+      throw Error("option -output_every: value " + std::to_string(files.output_every) +
+                  " is not allowed; must be >= 0");
+  }
+
+  SceneObserver observer() {
+    SceneObserver observer;
+    observer.started = [this](MoreauJeanStepper& stepper) {
+      description_.time_step = stepper.options().time_step;
+      description_.theta = stepper.options().theta;
+      stepper.set_failure_handler([this](const ContactProblem& problem, int step) {
+        const std::string file = dumps_.write_failed(step, problem);
+        return "its contact problem is in " + file + " (replay: delassus solve -problem " + file +
+               ")";
+      });
+      if (files_.output) {
+        output_ = std::make_unique<RunOutput>(*files_.output, description_, stepper.state());
+        output_->snapshot(stepper.state(), 0, stepper.time());
+      }
+    };
+    observer.stepped = [this](const MoreauJeanStepper& stepper, const StepRecord& record) {
+      if (output_) {
+        output_->append(record);
+        const bool periodic = files_.output_every > 0 && record.step % files_.output_every == 0;
+        if (periodic || record.step == steps_)
+          output_->snapshot(stepper.state(), record.step, record.time);
+      }
+      if (record.solved &&
+          dumps_.write_if_wanted(record.step, *stepper.last_problem(), stepper.last_impulse()))
+        ++dumped_;
+    };
+    return observer;
+  }
+
+  // After the scene returned: the file renamed into place.
+  void finish() {
+    if (dumped_ > 0)
+      std::printf("  wrote %d contact problems to %s-<step>.hdf5\n", dumped_,
+                  files_.dump_prefix.c_str());
+    if (!output_) return;
+    output_->finish();
+    std::printf("  wrote %s\n", output_->path().c_str());
+  }
+
+ private:
+  RunFiles files_;
+  int steps_;
+  RunDescription description_;
+  ProblemDumps dumps_;
+  std::unique_ptr<RunOutput> output_;
+  int dumped_ = 0;
+};
+
+std::string command_line() {
+  char* all = nullptr;
+  if (PetscOptionsGetAll(nullptr, &all) != 0 || all == nullptr) return "";
+  std::string text = all;
+  PetscFree(all);
+  return text;
+}
+
 }  // namespace
 
 int run_run_command() {
@@ -149,12 +268,22 @@ int run_run_command() {
   // Defaults for small scenes solved to near rounding; -cs_tol / -cs_max_it override.
   solver.set_tolerance(1e-10);
   solver.set_max_iterations(100000);
+  if (options.scene == "packing") {
+    // A dense packing: NSGS stalls near 1e-7 on some steps (rank-deficient W), where the
+    // proximal Newton finishes in well under a second (docs/run.md).
+    solver.set_tolerance(1e-8);
+    solver.set_max_iterations(20000);
+    solver.set_fallback_type("prox");
+  }
   solver.set_from_options();
   if (help_requested()) return 0;
 
   const std::string& scene = options.scene;
+  RunRecorder recorder(options.files, {scene, 0.0, 0.0, command_line()},
+                       options.stepping_of_scene().steps);
+  const SceneObserver observer = recorder.observer();
   if (scene == "drop") {
-    const DropResult r = run_drop_scene(options.drop, solver);
+    const DropResult r = run_drop_scene(options.drop, solver, observer);
     std::printf(
         "drop: impact at t = %.6g s (analytic sqrt(2H/g) = %.6g s); at rest r_n/h = %.6g N "
         "(analytic m g = %.6g N); max penetration %.3g m, max rebound velocity %.3g m/s "
@@ -162,8 +291,9 @@ int run_run_command() {
         r.impact_time, r.analytic_impact_time, r.rest_force, r.weight, r.max_penetration,
         r.max_rebound_velocity);
     print_totals(r.totals);
+    recorder.finish();
   } else if (scene == "incline") {
-    const InclineResult r = run_incline_scene(options.incline, solver);
+    const InclineResult r = run_incline_scene(options.incline, solver, observer);
     std::printf(
         "incline: %s; a = %.9g m/s^2 (analytic %.9g), angular acceleration %.9g rad/s^2 "
         "(analytic %.9g); slip velocity %.3g m/s, max |gap| %.3g m\n",
@@ -171,25 +301,40 @@ int run_run_command() {
         r.analytic_acceleration, r.angular_acceleration, r.analytic_angular_acceleration,
         r.slip_velocity, r.max_gap);
     print_totals(r.totals);
+    recorder.finish();
   } else if (scene == "column") {
-    const ColumnResult r = run_column_scene(options.column, solver);
+    const ColumnResult r = run_column_scene(options.column, solver, observer);
     std::printf(
         "column: floor force %.9g N (analytic n m g = %.9g N); max |r_n/h - weight above| "
         "%.3g N, max |r_t/h| %.3g N (analytic 0); max speed %.3g m/s; %d contacts\n",
         r.floor_force, r.column_weight, r.max_force_deviation, r.max_tangential_force,
         r.max_velocity, r.contacts);
     print_totals(r.totals);
+    recorder.finish();
   } else if (scene == "chain") {
-    const ChainResult r = run_chain_scene(options.chain, solver);
+    const ChainResult r = run_chain_scene(options.chain, solver, observer);
     std::printf(
         "chain: common velocity %.9g m/s (analytic V/(n+1) = %.9g m/s), max deviation %.3g m/s; "
         "momentum %.9g -> %.9g N s; impact at step %d, max penetration %.3g m\n",
         r.common_velocity, r.analytic_velocity, r.max_velocity_deviation, r.momentum_before,
         r.momentum_after, r.impact_step, r.max_penetration);
     print_totals(r.totals);
+    recorder.finish();
+  } else if (scene == "packing") {
+    const PackingSceneResult r = run_packing_scene(options.packing, solver, observer);
+    std::printf(
+        "packing: %d discs, %d contacts, L = %.4g m, H = %.4g m, solid fraction %.3f; wall force "
+        "%.9g N, platen contacts %.9g N, floor contacts %.9g N, -sigma_yy L t = %.9g N "
+        "(sigma_xx %.4g Pa, sigma_xy %.3g Pa, sigma_yy %.4g Pa); inertial term %.3g N, max overlap "
+        "%.3g m, max disc speed %.3g m/s\n",
+        r.discs, r.contacts, r.period, r.height, r.solid_fraction, r.wall_force, r.platen_force,
+        r.floor_force, r.stress_force, r.stress(0, 0), r.stress(0, 1), r.stress(1, 1),
+        r.inertial_force, r.max_overlap, r.max_speed);
+    print_totals(r.totals);
+    recorder.finish();
   } else {
     throw Error("option -scene: value '" + scene +
-                "' is not allowed; must be drop, incline, column or chain");
+                "' is not allowed; must be drop, incline, column, chain or packing");
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 
 #include "problems/commands.hpp"
 #include "problems/options.hpp"
+#include "solvers/common_error.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 #include "solvers/fclib_file.hpp"
@@ -48,6 +49,19 @@ int solve_lcp_file(ContactSolver& solver, const std::string& lcp_path,
   return 0;
 }
 
+// -score_solution: the common error of the r stored in the file, as the framework measures any
+// solver's answer (e.g. to check a problem dumped by `delassus run -cs_dump_steps`).
+int score_stored_solution(const ContactProblem& problem, const std::string& path) {
+  const std::optional<FclibSolution> stored = read_fclib_solution(path);
+  if (!stored) throw Error("option -score_solution: '" + path + "' has no /solution/r to score");
+  OwnedVec impulse = vector_from_values(stored->impulse, problem.dimension());
+  OwnedVec velocity = create_impulse_vector(problem);
+  const ErrorBreakdown error = common_error(problem, impulse, velocity);
+  std::printf("contacts=%lld dim=%d stored_solution error=%.4g\n",
+              static_cast<long long>(problem.contacts()), problem.dimension(), error.error);
+  return 0;
+}
+
 }  // namespace
 
 int run_solve_command() {
@@ -63,7 +77,8 @@ int run_solve_command() {
                 "  -problem <FILE>: fclib HDF5 file of a local friction-contact problem\n"
                 "  -lcp <FILE>: Siconos LCP text file (.dat) instead of -problem\n"
                 "  -solution <OUT.hdf5>: write the problem and its solution (only if converged;\n"
-                "                        with -lcp: /solution/z and /solution/w)\n");
+                "                        with -lcp: /solution/z and /solution/w)\n"
+                "  -score_solution: print the common error of the file's /solution/r, no solve\n");
     return 0;
   }
   if (problem_path && lcp_path)
@@ -73,6 +88,7 @@ int run_solve_command() {
     throw Error("option -problem is required: the fclib HDF5 file to solve (or -lcp FILE)");
 
   ContactProblem problem = read_fclib_problem(*problem_path);
+  if (flag_option("-score_solution")) return score_stored_solution(problem, *problem_path);
   OwnedVec impulse = create_impulse_vector(problem);
   if (problem.has_initial_guess()) DELASSUS_PETSC(VecCopy(problem.initial_guess(), impulse));
   const SolveSummary summary = solver.solve(problem, impulse);
@@ -82,9 +98,7 @@ int run_solve_command() {
               summary.brief_report().c_str());
   if (!summary.converged()) return report_no_convergence(summary, solution_path.has_value());
   if (solution_path) {
-    OwnedVec velocity = create_impulse_vector(problem);
-    DELASSUS_PETSC(MatMultAdd(problem.delassus(), impulse, problem.free_velocity(), velocity));
-    const FclibSolution solution{vector_values(impulse), vector_values(velocity)};
+    const FclibSolution solution = fclib_solution(problem, impulse);
     write_fclib_problem(*solution_path, problem, &solution);
   }
   return 0;

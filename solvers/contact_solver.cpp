@@ -4,6 +4,7 @@
 #include "solvers/strategy_registry.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace delassus {
@@ -92,6 +93,7 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
   PetscBool view = view_after_solve_ ? PETSC_TRUE : PETSC_FALSE;
   PetscBool nonzero = initial_guess_nonzero_ ? PETSC_TRUE : PETSC_FALSE;
   char fallback_name[256] = "";
+  std::snprintf(fallback_name, sizeof fallback_name, "%s", fallback_type_.c_str());
   PetscBool fallback_set = PETSC_FALSE;
 
   std::string types_list;
@@ -119,7 +121,8 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
                              "Start from the given impulse (warm start) instead of zero",
                              "ContactSolver", nonzero, &nonzero, &flag));
   PetscCall(PetscOptionsString(
-      "-cs_fallback", "Strategy that re-solves from the failed iterate of a failed solve",
+      "-cs_fallback",
+      "Strategy that re-solves from the failed iterate of a failed solve (none: no fallback)",
       "ContactSolver", fallback_name, fallback_name, sizeof fallback_name, &fallback_set));
   *list_all_strategies = PetscOptionsObject->printhelp == PETSC_TRUE;
   PetscOptionsEnd();
@@ -133,7 +136,8 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
   converged_reason_ = reason;
   view_after_solve_ = view;
   initial_guess_nonzero_ = nonzero;
-  fallback_type_ = fallback_set ? fallback_name : "";
+  // "none" removes a fallback set by the program (set_fallback_type).
+  if (fallback_set) fallback_type_ = std::string(fallback_name) == "none" ? "" : fallback_name;
   PetscFunctionReturn(0);
 }
 

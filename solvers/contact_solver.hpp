@@ -29,6 +29,8 @@ class ContactSolver {
   void set_max_iterations(int max_iterations);
   // Wall-clock budget of one solve in seconds (default: none).
   void set_max_time(double seconds);
+  // The default of -cs_fallback (empty: none); takes effect at set_from_options.
+  void set_fallback_type(const std::string& type) { fallback_type_ = type; }
   void set_initial_guess_nonzero(bool nonzero) { initial_guess_nonzero_ = nonzero; }
   void set_monitor(bool monitor) { monitor_ = monitor; }
   double tolerance() const { return tolerance_; }

@@ -704,6 +704,12 @@ std::vector<FclibSolution> read_fclib_guesses(const std::string& path) {
   return guesses;
 }
 
+FclibSolution fclib_solution(const ContactProblem& problem, Vec impulse) {
+  OwnedVec velocity = create_impulse_vector(problem);
+  DELASSUS_PETSC(MatMultAdd(problem.delassus(), impulse, problem.free_velocity(), velocity));
+  return {vector_values(impulse), vector_values(velocity)};
+}
+
 void write_fclib_problem(const std::string& path, const ContactProblem& problem,
                          const FclibSolution* solution, FclibMatrixFormat format) {
   const auto m = static_cast<std::size_t>(problem.size());

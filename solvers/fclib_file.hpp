@@ -34,6 +34,9 @@ std::optional<FclibSolution> read_fclib_solution(const std::string& path);
 // /guesses of `path` in file order (empty if there are none).
 std::vector<FclibSolution> read_fclib_guesses(const std::string& path);
 
+// The solution record of an impulse r of `problem`: r and u = W r + q.
+FclibSolution fclib_solution(const ContactProblem& problem, Vec impulse);
+
 // Writes `problem` (and `solution`, if given) as a new fclib local file at `path`. The file is
 // written under a temporary name and renamed at the end, so a failure leaves no half file.
 void write_fclib_problem(const std::string& path, const ContactProblem& problem,

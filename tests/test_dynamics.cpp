@@ -47,7 +47,7 @@ TEST_CASE("drop: a disc hits the floor inelastically, then rests without bounce 
   ContactSolver solver = nsgs_solver();
   const DropParameters parameters;
   std::vector<StepRecord> records;
-  const DropResult result = run_drop_scene(parameters, solver, &records);
+  const DropResult result = run_drop_scene(parameters, solver, recording_observer(records));
   const double h = parameters.stepping.time_step;
   const double g = parameters.gravity;
   REQUIRE(result.impact_time > 0.0);
@@ -134,7 +134,7 @@ TEST_CASE("column: each contact carries the weight above it", "[dynamics]") {
   ContactSolver solver = nsgs_solver();
   ColumnParameters parameters;
   std::vector<StepRecord> records;
-  const ColumnResult result = run_column_scene(parameters, solver, &records);
+  const ColumnResult result = run_column_scene(parameters, solver, recording_observer(records));
   const double disc_weight = result.column_weight / parameters.discs;
   CHECK(result.contacts == parameters.discs);  // floor + n − 1 pairs
   CHECK_THAT(result.floor_force, WithinRel(result.column_weight, 1e-6));

@@ -1,6 +1,7 @@
 // fclib files: write + read round trips, the storage conventions against hand-written files,
 // the data files of ../shared/data/fclib, and one clear error for each defect a file can have.
 
+#include "hdf5_dataset.hpp"
 #include "shared_data.hpp"
 #include "solvers/error.hpp"
 #include "solvers/fclib_file.hpp"
@@ -8,6 +9,7 @@
 #include "solvers/vector_values.hpp"
 
 #include <unistd.h>
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -247,19 +249,8 @@ struct RawProblem {
 const std::vector<Entry> raw_entries = {{0, 0, 4},  {0, 1, 1}, {0, 3, 2}, {1, 1, 3},
                                         {2, 0, -1}, {2, 2, 5}, {3, 3, 6}};
 
-// Reads the int dataset `name` of a file, whole.
 std::vector<int> raw_ints(const std::string& path, const std::string& name) {
-  Hdf5ErrorSilence silence;
-  const Hdf5Handle file = hdf5_file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  REQUIRE(file);
-  const Hdf5Handle dataset = hdf5_dataset_handle(H5Dopen2(file.get(), name.c_str(), H5P_DEFAULT));
-  REQUIRE(dataset);
-  const Hdf5Handle space = hdf5_dataspace_handle(H5Dget_space(dataset.get()));
-  std::vector<int> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
-  if (!values.empty())
-    REQUIRE(H5Dread(dataset.get(), H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >=
-            0);
-  return values;
+  return delassus::testing::read_dataset<int>(path, name);
 }
 
 // HDF5 files, groups, datasets, … still open anywhere in the process: 0 when every handle of the

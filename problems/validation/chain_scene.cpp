@@ -9,7 +9,7 @@
 namespace delassus {
 
 ChainResult run_chain_scene(const ChainParameters& parameters, ContactSolver& solver,
-                            std::vector<StepRecord>* records) {
+                            const SceneObserver& observer) {
   scene::check_stepping(parameters.stepping);
   const Disc disc =
       scene::checked_disc("chain", parameters.radius, parameters.density, parameters.depth);
@@ -30,6 +30,7 @@ ChainResult run_chain_scene(const ChainParameters& parameters, ContactSolver& so
   MoreauJeanStepper stepper(
       std::move(state), {},
       scene::stepper_options(parameters.stepping, 4.0 * h * speed, parameters.friction));
+  observer.start(stepper);
 
   ChainResult result;
   result.analytic_velocity = speed / bodies;
@@ -37,7 +38,7 @@ ChainResult run_chain_scene(const ChainParameters& parameters, ContactSolver& so
   for (int step = 0; step < parameters.stepping.steps; ++step) {
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
-    if (records) records->push_back(record);
+    observer.step(stepper, record);
     for (const PersistentContact& contact : stepper.contact_set().contacts()) {
       if (result.impact_step == 0 && contact.impulse.x() > 0.0) result.impact_step = record.step;
     }

@@ -9,7 +9,7 @@
 namespace delassus {
 
 ColumnResult run_column_scene(const ColumnParameters& parameters, ContactSolver& solver,
-                              std::vector<StepRecord>* records) {
+                              const SceneObserver& observer) {
   scene::check_stepping(parameters.stepping);
   const Disc disc =
       scene::checked_disc("column", parameters.radius, parameters.density, parameters.depth);
@@ -28,13 +28,14 @@ ColumnResult run_column_scene(const ColumnParameters& parameters, ContactSolver&
   MoreauJeanStepper stepper(
       std::move(state), {Wall{{0.0, 0.0}, {0.0, 1.0}}},
       scene::stepper_options(parameters.stepping, 1e-3 * parameters.radius, parameters.friction));
+  observer.start(stepper);
 
   ColumnResult result;
   result.column_weight = n * weight;
   for (int step = 0; step < parameters.stepping.steps; ++step) {
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
-    if (records) records->push_back(record);
+    observer.step(stepper, record);
     for (const PersistentContact& contact : stepper.contact_set().contacts()) {
       // The floor carries disc 0 and all above it; the pair (k, k + 1) carries disc k + 1 up.
       const int lowest_carried = contact.key.against_wall ? 0 : contact.key.b;

@@ -9,7 +9,7 @@
 namespace delassus {
 
 DropResult run_drop_scene(const DropParameters& parameters, ContactSolver& solver,
-                          std::vector<StepRecord>* records) {
+                          const SceneObserver& observer) {
   scene::check_stepping(parameters.stepping);
   const Disc disc =
       scene::checked_disc("drop", parameters.radius, parameters.density, parameters.depth);
@@ -31,6 +31,7 @@ DropResult run_drop_scene(const DropParameters& parameters, ContactSolver& solve
   MoreauJeanStepper stepper(
       std::move(state), {floor},
       scene::stepper_options(parameters.stepping, alert, parameters.friction));
+  observer.start(stepper);
 
   DropResult result;
   result.analytic_impact_time = std::sqrt(2.0 * parameters.height / g);
@@ -40,7 +41,7 @@ DropResult run_drop_scene(const DropParameters& parameters, ContactSolver& solve
     const double velocity_before = stepper.state().velocities[0][1];
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
-    if (records) records->push_back(record);
+    observer.step(stepper, record);
     const auto contacts = stepper.contact_set().contacts();
     const double normal_impulse = contacts.empty() ? 0.0 : contacts[0].impulse.x();
     const double gap = stepper.state().positions[0].y() - parameters.radius;

@@ -10,7 +10,7 @@
 namespace delassus {
 
 InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolver& solver,
-                                std::vector<StepRecord>* records) {
+                                const SceneObserver& observer) {
   scene::check_stepping(parameters.stepping);
   const Disc disc =
       scene::checked_disc("incline", parameters.radius, parameters.density, parameters.depth);
@@ -34,6 +34,7 @@ InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolv
   state.add_disc(disc, radius * normal);  // touching the incline, at rest
   MoreauJeanStepper stepper(std::move(state), {Wall{Eigen::Vector2d::Zero(), normal}},
                             scene::stepper_options(parameters.stepping, 1e-3 * radius, mu));
+  observer.start(stepper);
 
   InclineResult result;
   result.rolls = mu >= std::tan(alpha) / 3.0;
@@ -47,7 +48,7 @@ InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolv
   for (int step = 0; step < parameters.stepping.steps; ++step) {
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
-    if (records) records->push_back(record);
+    observer.step(stepper, record);
     const double gap = stepper.state().positions[0].dot(normal) - radius;
     result.max_gap = std::max(result.max_gap, std::abs(gap));
   }

@@ -7,6 +7,14 @@
 
 namespace delassus {
 
+SceneObserver recording_observer(std::vector<StepRecord>& records) {
+  SceneObserver observer;
+  observer.stepped = [&records](const MoreauJeanStepper&, const StepRecord& record) {
+    records.push_back(record);
+  };
+  return observer;
+}
+
 void accumulate(RunTotals& totals, const StepRecord& record) {
   ++totals.steps;
   totals.iterations += record.iterations;

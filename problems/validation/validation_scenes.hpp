@@ -11,6 +11,7 @@
 #include "assembly/moreau_jean.hpp"
 #include "solvers/contact_solver.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace delassus {
@@ -21,6 +22,24 @@ struct SceneStepping {
   double time_step = 1e-3;
   double theta = 0.5;
 };
+
+// What a caller sees of a running scene: the stepper before the first step (which it may
+// configure, e.g. with a failure handler) and after each step (the run command writes output
+// files and problem dumps from here, tests keep the records).
+struct SceneObserver {
+  std::function<void(MoreauJeanStepper&)> started;
+  std::function<void(const MoreauJeanStepper&, const StepRecord&)> stepped;
+
+  void start(MoreauJeanStepper& stepper) const {
+    if (started) started(stepper);
+  }
+  void step(const MoreauJeanStepper& stepper, const StepRecord& record) const {
+    if (stepped) stepped(stepper, record);
+  }
+};
+
+// An observer that keeps every step's record.
+SceneObserver recording_observer(std::vector<StepRecord>& records);
 
 // Totals of a run, from its step records.
 struct RunTotals {
@@ -58,7 +77,7 @@ struct DropResult {
 };
 
 DropResult run_drop_scene(const DropParameters& parameters, ContactSolver& solver,
-                          std::vector<StepRecord>* records = nullptr);
+                          const SceneObserver& observer = {});
 
 // (b) A disc released from rest on a fixed incline of angle α with friction μ under gravity.
 // It rolls without slipping, a = (2/3) g sin α and ω̇ = a / R, when μ ≥ tan α / 3; otherwise
@@ -84,7 +103,7 @@ struct InclineResult {
 };
 
 InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolver& solver,
-                                std::vector<StepRecord>* records = nullptr);
+                                const SceneObserver& observer = {});
 
 // (c) A vertical column of n equal discs at rest on a fixed floor under gravity. At every step
 // the contact below disc k carries the weight above it: r_n / h = (n − k) m g, r_t = 0.
@@ -110,7 +129,7 @@ struct ColumnResult {
 };
 
 ColumnResult run_column_scene(const ColumnParameters& parameters, ContactSolver& solver,
-                              std::vector<StepRecord>* records = nullptr);
+                              const SceneObserver& observer = {});
 
 // (d) A horizontal chain of n equal touching discs at rest, without gravity, hit at its left end
 // by one more equal disc moving at V (n + 1 discs in all) from a gap of 2.5 h V. The impact is
@@ -137,7 +156,50 @@ struct ChainResult {
 };
 
 ChainResult run_chain_scene(const ChainParameters& parameters, ContactSolver& solver,
-                            std::vector<StepRecord>* records = nullptr);
+                            const SceneObserver& observer = {});
+
+// (e) A periodic dense packing compacted between two walls: discs deposited under gravity
+// (problems/disc_packing.hpp, periodic in x, period L), then, without gravity, pressed by a flat
+// platen — a wall carried by a body whose y is free and loaded by F, its x and rotation
+// blocked — against the fixed floor. At equilibrium three measures of the same load agree:
+//   the wall force F;  the sum of the contact forces on the platen and on the floor (r_n / h);
+//   the granular stress σ = 1/V Σ_p Σ_{c∈p} f_c ⊗ (x_c − x_p) over the sample's discs
+//   (Love–Weber; with branch vectors across the seam taken at the minimum image) with
+//   V = L H t, H the platen's height above the floor: −σ_yy L t = F.
+// The last of these holds only where every disc is in equilibrium (Σ_c f_c = 0), so it is the
+// test that the run has come to rest, the first two check the solver and the assembly.
+struct PackingSceneParameters {
+  SceneStepping stepping{400, 1e-4, 0.5};
+  int discs = 150;              // -packing_discs
+  double width = 12.0;          // -packing_width: period L in mean diameters
+  double mean_radius = 1e-3;    // -packing_radius, m
+  double polydispersity = 0.2;  // -packing_polydispersity, radii in R̄ [1 − p, 1 + p]
+  double density = 2600.0;      // -packing_density, kg/m³
+  double depth = 1e-3;          // -packing_depth, m
+  double friction = 0.3;        // -packing_friction, μ of every contact
+  double force = 1.0;           // -packing_force: F on the platen, N
+  int seed = 1;                 // -packing_seed of the deposition
+};
+
+struct PackingSceneResult {
+  int discs = 0;
+  int contacts = 0;                                  // at the last step
+  double period = 0.0;                               // L, m
+  double height = 0.0;                               // H, m
+  double wall_force = 0.0;                           // F, N
+  double platen_force = 0.0;                         // Σ r_n / h of the platen's contacts, N
+  double floor_force = 0.0;                          // Σ r_n / h of the floor's contacts, N
+  Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();  // σ, Pa (compression < 0)
+  double stress_force = 0.0;                         // −σ_yy L t, N
+  double max_overlap = 0.0;                          // max −g of a contact at the last step, m
+  double inertial_force = 0.0;                       // Σ_p m_p a_y,p y_p / H, N: 0 at equilibrium
+  double max_speed = 0.0;                            // max ‖v‖ of a disc at the end, m/s
+  double solid_fraction = 0.0;                       // Σ π R² / (L H)
+  RunTotals totals;
+};
+
+PackingSceneResult run_packing_scene(const PackingSceneParameters& parameters,
+                                     ContactSolver& solver, const SceneObserver& observer = {});
 
 // Adds one step's record to the totals.
 void accumulate(RunTotals& totals, const StepRecord& record);

@@ -1,0 +1,65 @@
+#pragma once
+// The HDF5 file of a run (`delassus run … -output RUN.h5`, DESIGN.md "Files"):
+//   /run            attributes: scene, time_step, theta, bodies, contactors, command (the
+//                   options it ran with)
+//   /steps/<name>   one row per step, appended as the run goes: step, time, contacts, added,
+//                   removed, pattern_reused, solved, iterations, error, seconds_detect,
+//                   seconds_assemble, seconds_solve, seconds_update (1D, chunked, extendible),
+//                   reason (fixed strings of 32 bytes)
+//   /snapshots/NNNNNN  attributes step and time; datasets positions (bodies × 2, m), angles
+//                   (rad), velocities (bodies × 3: v_x, v_y, ω), contactor_centres
+//                   (contactors × 2, m), contactor_radii (m), contactor_bodies
+// Snapshots are taken before the first step (000000), every `snapshot_every` steps, and after
+// the last step.
+//
+// The file is written under a temporary name and renamed by finish(): until then `path` is
+// untouched, and a run that fails leaves no half file (the destructor removes the temporary).
+// Rows are buffered and written in blocks of kRowBlock, so the cost per step is a copy.
+
+#include "assembly/body_state.hpp"
+#include "assembly/moreau_jean.hpp"
+#include "solvers/hdf5_file.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace delassus {
+
+struct RunDescription {
+  std::string scene;
+  double time_step = 0.0;
+  double theta = 0.0;
+  std::string command;  // the options of the run, as one line
+};
+
+class RunOutput {
+ public:
+  // Creates the temporary file. Throws Error naming `path` when it cannot.
+  RunOutput(std::string path, const RunDescription& description, const BodyState& state);
+  RunOutput(const RunOutput&) = delete;
+  RunOutput& operator=(const RunOutput&) = delete;
+  ~RunOutput();
+
+  void append(const StepRecord& record);
+  void snapshot(const BodyState& state, int step, double time);
+  // Writes what is buffered, closes, renames onto `path`. Throws Error on failure.
+  void finish();
+
+  const std::string& path() const { return path_; }
+
+ private:
+  static constexpr std::size_t kRowBlock = 1024;
+  static constexpr std::size_t kReasonBytes = 32;
+  void flush_rows();
+
+  std::string path_;
+  std::string temporary_;
+  Hdf5ErrorSilence silence_;  // declared before the handles: HDF5 stays quiet while they close
+  Hdf5Handle file_;
+  bool finished_ = false;
+  std::vector<StepRecord> pending_;
+  std::size_t rows_written_ = 0;
+};
+
+}  // namespace delassus
