@@ -9,6 +9,7 @@
 #include "cli_runner.hpp"
 #include "problems/disc_packing.hpp"
 #include "problems/validation/validation_scenes.hpp"
+#include "scratch_directory.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 
@@ -19,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 using namespace delassus;
@@ -300,9 +302,12 @@ TEST_CASE("delassus run prints measured vs analytic and refuses bad values by na
   result = run_cli("run -scene spiral");
   CHECK(result.status == 1);
   CHECK_THAT(result.output, Catch::Contains("option -scene"));
-  result = run_cli("run -scene column -cs_max_it 1 -cs_tol 1e-15");
+  // The failed step's problem is written for replay: into a scratch folder, not the cwd.
+  const std::string prefix = (delassus::testing::scratch_directory("run_cli") / "column").string();
+  result = run_cli("run -scene column -cs_max_it 1 -cs_tol 1e-15 -cs_dump_prefix " + prefix);
   CHECK(result.status == 1);
   CHECK_THAT(result.output, Catch::Contains("step 1 "));
+  CHECK(std::filesystem::exists(prefix + "-failed-1.hdf5"));
   result = run_cli("run -help");
   CHECK(result.status == 0);
   CHECK_THAT(result.output, Catch::Contains("-incline_friction"));
