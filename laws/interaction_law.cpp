@@ -18,4 +18,12 @@ void InteractionLaw::check_friction_coefficient(double mu) const {
                                 std::string(name()) + " is not allowed; must be finite and >= 0");
 }
 
+void InteractionLaw::check_friction_coefficient_equals(double mu, double parameter) const {
+  InteractionLaw::check_friction_coefficient(mu);
+  if (mu != parameter)
+    throw std::invalid_argument(
+        "friction coefficient mu = " + std::to_string(mu) + " of law " + std::string(name()) +
+        " is not allowed; must equal the law's parameter friction = " + std::to_string(parameter));
+}
+
 }  // namespace delassus

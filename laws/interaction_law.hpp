@@ -27,12 +27,15 @@ struct LocalSolveResult {
 };
 
 // A polyhedral law written as a linear complementarity problem per contact:
-//   z ≥ 0,  w = C u + D z ≥ 0,  zᵀw = 0,   with the impulse r = P z.
-// With u = W r + q this gives the global LCP  M = C W P + D,  q_lcp = C q  (block by block).
+//   z ≥ 0,  w = C u + D z ≥ 0,  zᵀw = 0,   with the impulse r = P z + e.
+// With u = W r + q this gives the global LCP  M = C W P + D,  q_lcp = C (q + W e)  (block by
+// block, e stacked over the contacts). e is a constant impulse offset (the cohesive shift −γ h e_n
+// of laws/cohesive_contact_law.hpp); empty means e = 0.
 struct LcpForm {
   Eigen::MatrixXd impulse_from_unknowns;  // P: dimension × unknowns
   Eigen::MatrixXd slack_from_velocity;    // C: unknowns × dimension
   Eigen::MatrixXd slack_from_unknowns;    // D: unknowns × unknowns
+  Eigen::VectorXd impulse_offset;         // e: dimension entries, or empty for none
   int unknowns() const { return static_cast<int>(slack_from_unknowns.rows()); }
 };
 
@@ -87,6 +90,9 @@ class InteractionLaw {
 
  protected:
   explicit InteractionLaw(int dimension);
+
+  // For laws that carry their own μ: the base check, and μ equal to that parameter.
+  void check_friction_coefficient_equals(double mu, double parameter) const;
 
   virtual LocalSolveResult do_solve_local(const double* delassus_block, const double* free_velocity,
                                           double mu, double* impulse) const = 0;

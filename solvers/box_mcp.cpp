@@ -383,11 +383,16 @@ std::unique_ptr<BoxMcp> make_contact_mcp(const ContactProblem& problem, ContactM
   if (is_frictionless_signorini(problem)) return std::make_unique<NormalMcp>(problem);
   const auto friction = problem.friction();
   for (PetscInt alpha = 0; alpha < problem.contacts(); ++alpha)
-    if (!problem.law(alpha).lcp_form(friction[alpha]))
+    if (!problem.law(alpha).lcp_form(friction[alpha])) {
+      if (!is_signorini_coulomb(problem.law(alpha)))
+        throw Error("option " + option_name + ": law " + std::string(problem.law(alpha).name()) +
+                    " of contact " + std::to_string(alpha) +
+                    " has no box or LCP form; use nsgs, nsn or prox");
       throw Error("option " + option_name + ": " + std::to_string(problem.dimension()) +
                   "D friction (mu > 0) has no box or LCP form; use nsgs, nsn or prox (contact " +
                   std::to_string(alpha) + ", law " + std::string(problem.law(alpha).name()) +
                   ", mu = " + std::to_string(friction[alpha]) + ")");
+    }
   if (form == ContactMcpForm::lcp)
     return std::make_unique<ContactLcpMcp>(contact_problem_as_lcp(problem));
   for (PetscInt alpha = 0; alpha < problem.contacts(); ++alpha)

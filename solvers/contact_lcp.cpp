@@ -21,7 +21,8 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
       throw Error("contact " + std::to_string(alpha) + ": law " +
                   std::string(problem.law(alpha).name()) +
                   " with mu = " + std::to_string(friction[alpha]) +
-                  " has no LCP form (a 3D friction cone is not polyhedral)");
+                  " has no LCP form (the law is not polyhedral, as a 3D friction cone, or its "
+                  "impulse depends on the velocity, as the cohesive zone spring)");
     offset[alpha + 1] = offset[alpha] + form->unknowns();
     forms.push_back(std::move(*form));
   }
@@ -66,17 +67,44 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
   DELASSUS_PETSC(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
   DELASSUS_PETSC(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
 
-  const std::vector<double> q = vector_values(problem.free_velocity());
+  // q + W e, e the stacked impulse offsets (one MatMult, only when some law has one).
+  std::vector<double> q = vector_values(problem.free_velocity());
+  std::vector<double> offset_values(problem.size(), 0.0);
+  bool any_offset = false;
+  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
+    const Eigen::VectorXd& e = forms[alpha].impulse_offset;
+    if (e.size() == 0) continue;
+    if (e.size() != d)
+      throw Error("contact " + std::to_string(alpha) + ": law " +
+                  std::string(problem.law(alpha).name()) + " gives an impulse offset of " +
+                  std::to_string(e.size()) + " entries; must be empty or " + std::to_string(d));
+    std::copy(e.data(), e.data() + d, offset_values.begin() + alpha * d);
+    any_offset = any_offset || !e.isZero(0.0);
+  }
+  if (any_offset) {
+    const OwnedVec offset_vector = vector_from_values(offset_values, d);
+    OwnedVec shift;
+    DELASSUS_PETSC(VecDuplicate(offset_vector, shift.receive()));
+    DELASSUS_PETSC(MatMult(problem.delassus(), offset_vector, shift));
+    const std::vector<double> shift_values = vector_values(shift);
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] += shift_values[i];
+  }
   std::vector<double> lcp_constant(n);
   for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
     const Eigen::VectorXd block = forms[alpha].slack_from_velocity *
                                   Eigen::Map<const Eigen::VectorXd>(q.data() + alpha * d, d);
     std::copy(block.data(), block.data() + block.size(), lcp_constant.begin() + offset[alpha]);
   }
-  ContactLcp form{
-      LcpProblem(std::move(matrix), vector_from_values(lcp_constant, 1)), std::move(offset), {}};
+  ContactLcp form{LcpProblem(std::move(matrix), vector_from_values(lcp_constant, 1)),
+                  std::move(offset),
+                  {},
+                  {}};
   form.impulse_from_unknowns.reserve(contacts);
-  for (auto& law_form : forms) form.impulse_from_unknowns.push_back(law_form.impulse_from_unknowns);
+  form.impulse_offset.reserve(contacts);
+  for (auto& law_form : forms) {
+    form.impulse_from_unknowns.push_back(std::move(law_form.impulse_from_unknowns));
+    form.impulse_offset.push_back(std::move(law_form.impulse_offset));
+  }
   form.lcp.title = problem.title;
   form.lcp.description = "LCP form of a contact problem: " + problem.description;
   return form;
@@ -89,8 +117,10 @@ void impulse_from_lcp_unknowns(const ContactLcp& form, Vec unknowns, Vec impulse
   DELASSUS_PETSC(VecGetArray(impulse, &r));
   for (std::size_t alpha = 0; alpha < form.impulse_from_unknowns.size(); ++alpha) {
     const Eigen::MatrixXd& p = form.impulse_from_unknowns[alpha];
-    Eigen::Map<Eigen::VectorXd>(r + alpha * p.rows(), p.rows()) =
-        p * Eigen::Map<const Eigen::VectorXd>(z + form.unknown_offset[alpha], p.cols());
+    Eigen::Map<Eigen::VectorXd> r_alpha(r + alpha * p.rows(), p.rows());
+    r_alpha = p * Eigen::Map<const Eigen::VectorXd>(z + form.unknown_offset[alpha], p.cols());
+    if (alpha < form.impulse_offset.size() && form.impulse_offset[alpha].size() > 0)
+      r_alpha += form.impulse_offset[alpha];
   }
   DELASSUS_PETSC(VecRestoreArray(impulse, &r));
   DELASSUS_PETSC(VecRestoreArrayRead(unknowns, &z));
@@ -103,10 +133,10 @@ void lcp_unknowns_from_impulse(const ContactLcp& form, Vec impulse, Vec unknowns
   DELASSUS_PETSC(VecGetArray(unknowns, &z));
   for (std::size_t alpha = 0; alpha < form.impulse_from_unknowns.size(); ++alpha) {
     const Eigen::MatrixXd& p = form.impulse_from_unknowns[alpha];
-    const Eigen::VectorXd local =
-        p.completeOrthogonalDecomposition()
-            .solve(Eigen::Map<const Eigen::VectorXd>(r + alpha * p.rows(), p.rows()))
-            .cwiseMax(0.0);
+    Eigen::VectorXd target = Eigen::Map<const Eigen::VectorXd>(r + alpha * p.rows(), p.rows());
+    if (alpha < form.impulse_offset.size() && form.impulse_offset[alpha].size() > 0)
+      target -= form.impulse_offset[alpha];
+    const Eigen::VectorXd local = p.completeOrthogonalDecomposition().solve(target).cwiseMax(0.0);
     std::copy(local.data(), local.data() + local.size(), z + form.unknown_offset[alpha]);
   }
   DELASSUS_PETSC(VecRestoreArray(unknowns, &z));
