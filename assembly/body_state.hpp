@@ -45,6 +45,7 @@ struct Contactor {
   int body = 0;
   double radius = 0.0;
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  int phase = 0;  // selects the interaction laws (assembly/interaction_table.hpp)
 };
 
 struct BodyState {

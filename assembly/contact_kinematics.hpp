@@ -27,6 +27,7 @@ struct Wall {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitY();
   int body = -1;  // the carrying body, or −1 for a fixed wall
+  int phase = 0;  // selects the interaction laws (assembly/interaction_table.hpp)
 };
 
 // One body's block of H: rows (n, t), columns the body's dofs (v_x, v_y, ω).

@@ -109,21 +109,29 @@ DelassusAssembly::DelassusAssembly(PetscInt bodies, std::span<const ContactJacob
 
 OwnedMat DelassusAssembly::create_matrix() const {
   const PetscInt size = kBlock * contacts();
-  // Both point rows of block row α hold 2 columns per block entry.
-  std::vector<PetscInt> row_nonzeros(static_cast<std::size_t>(size));
+  // The CSR of the point rows: both rows of block row α hold the point columns of its blocks.
+  std::vector<PetscInt> row_pointers(static_cast<std::size_t>(size) + 1, 0);
+  std::vector<PetscInt> point_columns(static_cast<std::size_t>(kBlock) * point_columns_.size());
   for (PetscInt alpha = 0; alpha < contacts(); ++alpha) {
-    const PetscInt length = kBlock * (row_start_[alpha + 1] - row_start_[alpha]);
-    row_nonzeros[kBlock * alpha] = length;
-    row_nonzeros[kBlock * alpha + 1] = length;
+    const auto first = point_columns_.begin() + kBlock * row_start_[alpha];
+    const auto last = point_columns_.begin() + kBlock * row_start_[alpha + 1];
+    const PetscInt length = static_cast<PetscInt>(last - first);
+    for (PetscInt i = 0; i < kBlock; ++i) {
+      const PetscInt row = kBlock * alpha + i;
+      row_pointers[row + 1] = row_pointers[row] + length;
+      std::copy(first, last, point_columns.begin() + row_pointers[row]);
+    }
   }
   OwnedMat delassus;
   DELASSUS_PETSC(MatCreate(PETSC_COMM_SELF, delassus.receive()));
   DELASSUS_PETSC(MatSetSizes(delassus, size, size, size, size));
   DELASSUS_PETSC(MatSetType(delassus, MATSEQAIJ));
   DELASSUS_PETSC(MatSetBlockSize(delassus, kBlock));
-  DELASSUS_PETSC(MatSeqAIJSetPreallocation(delassus, 0, row_nonzeros.data()));
-  // An entry outside the pattern is a bug here, never a reason to reallocate.
-  DELASSUS_PETSC(MatSetOption(delassus, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  // Pattern and (zero) values in one call: the matrix is assembled with its whole pattern, so
+  // fill writes into its value array directly (no MatSetValues search).
+  DELASSUS_PETSC(
+      MatSeqAIJSetPreallocationCSR(delassus, row_pointers.data(), point_columns.data(), nullptr));
+  DELASSUS_PETSC(MatSetOption(delassus, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
   return delassus;
 }
 
@@ -167,25 +175,27 @@ void DelassusAssembly::fill(Mat delassus, std::span<const DiscVector> inverse_ma
     for (PetscInt e = row_start_[alpha]; e < row_start_[alpha + 1]; ++e)
       if (columns_[e] < alpha) blocks_[e] = blocks_[mirror_[e]].transpose();
 
+  // SeqAIJ stores point row 2α + i from 4 row_start_[α] + i · length, its entries in the order
+  // of point_columns_: (2β, 2β + 1) for the blocks β of the row, ascending.
+  MatInfo info;
+  DELASSUS_PETSC(MatGetInfo(delassus, MAT_LOCAL, &info));
+  if (static_cast<PetscInt>(info.nz_used) != nonzeros())
+    throw Error("W has " + std::to_string(static_cast<long long>(info.nz_used)) +
+                " stored entries; the pattern needs " + std::to_string(nonzeros()) +
+                ": use a matrix from create_matrix");
+  PetscScalar* values = nullptr;
+  DELASSUS_PETSC(MatSeqAIJGetArray(delassus, &values));
   for (PetscInt alpha = 0; alpha < count; ++alpha) {
     const PetscInt first = row_start_[alpha];
     const PetscInt length = kBlock * (row_start_[alpha + 1] - first);
-    row_values_.resize(static_cast<std::size_t>(kBlock * length));
+    PetscScalar* row = values + kBlock * kBlock * first;
     for (PetscInt e = first; e < row_start_[alpha + 1]; ++e) {
       const PetscInt offset = kBlock * (e - first);
       for (PetscInt i = 0; i < kBlock; ++i)
-        for (PetscInt j = 0; j < kBlock; ++j)
-          row_values_[i * length + offset + j] = blocks_[e](i, j);
+        for (PetscInt j = 0; j < kBlock; ++j) row[i * length + offset + j] = blocks_[e](i, j);
     }
-    const PetscInt point_rows[kBlock] = {kBlock * alpha, kBlock * alpha + 1};
-    DELASSUS_PETSC(MatSetValues(delassus, kBlock, point_rows, length,
-                                point_columns_.data() + kBlock * first, row_values_.data(),
-                                INSERT_VALUES));
   }
-  DELASSUS_PETSC(MatAssemblyBegin(delassus, MAT_FINAL_ASSEMBLY));
-  DELASSUS_PETSC(MatAssemblyEnd(delassus, MAT_FINAL_ASSEMBLY));
-  // From now on the pattern is complete: a refill may only overwrite it.
-  DELASSUS_PETSC(MatSetOption(delassus, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
+  DELASSUS_PETSC(MatSeqAIJRestoreArray(delassus, &values));
   DELASSUS_PETSC(MatSetOption(delassus, MAT_SYMMETRIC, PETSC_TRUE));
 }
 

@@ -12,14 +12,13 @@
 // `DelassusAssembly` computes the pattern from the contacts' bodies once; `fill` rewrites the
 // values of a matrix of that pattern in place, as often as positions (hence H) change.
 //
-// Where the time goes (default disc packing: 2979 contacts, 20 789 blocks = 83 156 non-zeros,
-// Release, one core): the pattern (incidence, one sort per block row, mirror index) 0.39 ms;
-// create_matrix (preallocation) 0.03 ms; a first fill 1.0 ms, a refill 0.58 ms. Of a refill,
-// the 2 × 3 block products take 0.15 ms and MatSetValues 0.44 ms (a sorted search for every
-// entry in its row); the final assembly of an unchanged pattern is free. A refill on a kept
-// pattern costs 40 % of a fresh assembly; if refills ever matter, writing the values straight
-// into the CSR array (MatSeqAIJGetArray, same order as `point_columns_`) removes most of
-// the MatSetValues part.
+// Values go straight into the SeqAIJ value array (MatSeqAIJGetArray), in the order of
+// `point_columns_`: create_matrix sets the whole pattern at once (MatSeqAIJSetPreallocationCSR),
+// so no fill pays MatSetValues' sorted search per entry — measured before this change, that
+// search was 0.44 ms of a 0.58 ms refill of the default packing (2979 contacts, 20 789 blocks);
+// the 2 × 3 block products (0.15 ms) are now most of a refill. The pattern itself (incidence,
+// one sort per block row, mirror index) costs 0.39 ms and is redone only when the contact set
+// changes. Timings per disc: docs/dynamics-benchmark.md.
 
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/disc.hpp"
@@ -83,7 +82,6 @@ class DelassusAssembly {
   std::vector<PetscInt> point_columns_;  // 2β, 2β + 1 of every entry, row after row
   // Workspace of fill, kept so a refill allocates nothing.
   std::vector<Eigen::Matrix2d> blocks_;
-  std::vector<PetscScalar> row_values_;
 };
 
 // Pattern, matrix and values in one call, for a contact set used once.

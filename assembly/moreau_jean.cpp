@@ -2,9 +2,11 @@
 
 #include "solvers/error.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <string>
 
 namespace delassus {
@@ -96,14 +98,19 @@ double MoreauJeanStepper::current_gap(const ContactKey& key) const {
   return (centre - other).norm() - radius - state_.contactors[key.b].radius;
 }
 
-void MoreauJeanStepper::detect(StepRecord& record) {
-  const auto contactors = static_cast<int>(state_.contactors.size());
+void MoreauJeanStepper::update_contactor_geometry() {
+  const std::size_t contactors = state_.contactors.size();
   radii_.resize(contactors);
   centres_.resize(contactors);
-  for (int c = 0; c < contactors; ++c) {
+  for (std::size_t c = 0; c < contactors; ++c) {
     radii_[c] = state_.contactors[c].radius;
-    centres_[c] = state_.contactor_centre(c);
+    centres_[c] = state_.contactor_centre(static_cast<int>(c));
   }
+}
+
+void MoreauJeanStepper::detect(StepRecord& record) {
+  const auto contactors = static_cast<int>(state_.contactors.size());
+  update_contactor_geometry();
   immobile_.resize(state_.bodies());
   for (int k = 0; k < state_.bodies(); ++k) immobile_[k] = is_immobile(state_, k);
   cell_list_.find_pairs(centres_, radii_, options_.alert_distance, options_.period, pairs_);
@@ -128,6 +135,17 @@ void MoreauJeanStepper::detect(StepRecord& record) {
       const double gap = (centres_[c] - wall.point).dot(wall.normal) - radii_[c];
       if (gap <= options_.alert_distance) keys_.push_back({true, c, w, 0});
     }
+  }
+  // Bonded pairs stay contacts at any distance until the bond breaks.
+  bonded_keys_.clear();
+  for (const PersistentContact& contact : contacts_.contacts())
+    if (contact.bond.active()) bonded_keys_.push_back(contact.key);
+  if (!bonded_keys_.empty()) {
+    std::vector<ContactKey> merged;
+    merged.reserve(keys_.size() + bonded_keys_.size());
+    std::set_union(keys_.begin(), keys_.end(), bonded_keys_.begin(), bonded_keys_.end(),
+                   std::back_inserter(merged));
+    keys_.swap(merged);
   }
   const ContactSet::Update update = contacts_.update(keys_);
   record.contacts = contacts_.size();
@@ -204,6 +222,7 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
     gaps_[alpha] = kinematics_[alpha].gap;
   }
   if (count == 0) return;
+  if (options_.interactions) choose_laws();
   const auto size = static_cast<PetscInt>(2 * count);
   record.pattern_reused = pattern_valid_;
   if (!pattern_valid_) {
@@ -211,10 +230,129 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
     delassus_ = assembly_->create_matrix();
     free_velocity_ = create_sequential_vector(size);
     impulse_ = create_sequential_vector(size);
+    velocity_ = create_sequential_vector(size);
     pattern_valid_ = true;
   }
   assembly_->fill(delassus_, inverse_masses_, jacobians_);
   fill_contact_free_velocity(free_velocity_, jacobians_, gaps_, free_velocities_, h);
+}
+
+void MoreauJeanStepper::choose_laws() {
+  const InteractionTable& table = *options_.interactions;
+  const double h = options_.time_step;
+  const double theta = options_.theta;
+  const auto contacts = contacts_.contacts();
+  const std::size_t count = contacts.size();
+  laws_.assign(1, ContactProblem::signorini_coulomb(2));
+  law_index_.assign(count, 0);
+  bond_laws_.assign(count, nullptr);
+  cohesion_law_of_pair_.assign(static_cast<std::size_t>(table.phases()) * table.phases(), -1);
+  for (std::size_t alpha = 0; alpha < count; ++alpha) {
+    const ContactKey& key = contacts[alpha].key;
+    const int phase_a = state_.contactors[key.a].phase;
+    const int phase_b = key.against_wall ? walls_[key.b].phase : state_.contactors[key.b].phase;
+    const PairInteraction& pair = table.get(phase_a, phase_b);
+    const Bond& bond = contacts[alpha].bond;
+    const double gap = gaps_[alpha];
+    friction_[alpha] = pair.friction;
+    if (bond.active() && pair.bond) {
+      // δ_end = δ + h (θ u + (1 − θ) u⁻): the normal part from the gap at the predicted
+      // configuration (g* − g₀, less θ g*⁺ because u here is the shifted ũ_n = u_n + g*⁺/h),
+      // the tangential part accumulated from u⁻, the relative velocity at the step's start.
+      const ContactJacobian& jacobian = jacobians_[alpha];
+      Eigen::Vector2d start_velocity = jacobian.block_a * state_.velocities[jacobian.body_a];
+      if (jacobian.body_b != kFixedBody)
+        start_velocity -= jacobian.block_b * state_.velocities[jacobian.body_b];
+      CohesiveBondStep step;
+      step.adhesion = bond.adhesion;
+      step.area = bond.area;
+      step.predicted_jump = {gap - bond.initial_gap - theta * std::max(gap, 0.0),
+                             bond.tangential_jump + (1.0 - theta) * h * start_velocity.y()};
+      step.jump_rate = theta * h;
+      step.time_step = h;
+      bond_laws_[alpha] = std::make_shared<const CohesiveZoneLaw2D>(*pair.bond, step);
+      law_index_[alpha] = static_cast<int>(laws_.size());
+      laws_.push_back(bond_laws_[alpha]);
+      friction_[alpha] = pair.bond->friction;
+    } else if (pair.cohesion && within_attraction(*pair.cohesion, gap)) {
+      int& cached = cohesion_law_of_pair_[table.index(phase_a, phase_b)];
+      if (cached < 0) {
+        cached = static_cast<int>(laws_.size());
+        laws_.push_back(std::make_shared<const CohesiveContactLaw2D>(*pair.cohesion, h));
+      }
+      law_index_[alpha] = cached;
+      friction_[alpha] = pair.cohesion->friction;
+    }
+  }
+}
+
+void MoreauJeanStepper::update_bonds(StepRecord& record) {
+  const auto contacts = contacts_.contacts();
+  bool any = false;
+  for (const auto& law : bond_laws_) any = any || law != nullptr;
+  if (!any) return;
+  DELASSUS_PETSC(MatMultAdd(delassus_, impulse_, free_velocity_, velocity_));
+  const PetscScalar* u = nullptr;
+  DELASSUS_PETSC(VecGetArrayRead(velocity_, &u));
+  for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+    if (!bond_laws_[alpha]) continue;
+    const CohesiveZoneLaw2D& law = *bond_laws_[alpha];
+    Bond& bond = contacts[alpha].bond;
+    const Eigen::Vector2d jump = law.jump_at_end({u[2 * alpha], u[2 * alpha + 1]});
+    bond.tangential_jump = jump.y();
+    bond.adhesion = updated_adhesion(law.parameters(), bond.adhesion, jump, options_.time_step);
+    if (!bond.active()) ++record.broken;
+  }
+  DELASSUS_PETSC(VecRestoreArrayRead(velocity_, &u));
+}
+
+int MoreauJeanStepper::create_bonds(double bonding_distance) {
+  if (!options_.interactions)
+    throw Error("bonds need an interaction table (MoreauJeanOptions::interactions)");
+  if (!(bonding_distance >= 0.0) || !std::isfinite(bonding_distance))
+    throw Error("bonding distance " + number(bonding_distance) + " must be finite and >= 0");
+  const InteractionTable& table = *options_.interactions;
+  const auto contactors = static_cast<int>(state_.contactors.size());
+  update_contactor_geometry();
+  cell_list_.find_pairs(centres_, radii_, bonding_distance, options_.period, pairs_);
+  std::vector<ContactKey> bond_keys;
+  for (const DiscPair& pair : pairs_) {
+    const Contactor& a = state_.contactors[pair.a];
+    const Contactor& b = state_.contactors[pair.b];
+    if (a.body != b.body && table.get(a.phase, b.phase).bond)
+      bond_keys.push_back({false, pair.a, pair.b, pair.image});
+  }
+  for (int c = 0; c < contactors; ++c)
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
+      const Wall wall = wall_at(w, state_.positions);
+      if (wall.body == state_.contactors[c].body) continue;
+      const double gap = (centres_[c] - wall.point).dot(wall.normal) - radii_[c];
+      if (gap <= bonding_distance && table.get(state_.contactors[c].phase, wall.phase).bond)
+        bond_keys.push_back({true, c, w, 0});
+    }
+  // Keep the present contacts, add the bonded pairs, then give each new bond its state.
+  std::vector<ContactKey> keys;
+  for (const PersistentContact& contact : contacts_.contacts()) keys.push_back(contact.key);
+  std::vector<ContactKey> merged;
+  std::set_union(keys.begin(), keys.end(), bond_keys.begin(), bond_keys.end(),
+                 std::back_inserter(merged));
+  contacts_.update(merged);
+  pattern_valid_ = false;
+  int created = 0;
+  for (PersistentContact& contact : contacts_.contacts()) {
+    if (contact.bond.active() ||
+        !std::binary_search(bond_keys.begin(), bond_keys.end(), contact.key))
+      continue;
+    const ContactKey& key = contact.key;
+    contact.bond.adhesion = 1.0;
+    contact.bond.initial_gap = current_gap(key);
+    contact.bond.tangential_jump = 0.0;
+    contact.bond.area = table.bond_area(state_.contactors[key.a].radius,
+                                        key.against_wall ? 0.0 : state_.contactors[key.b].radius);
+    contact.bond.bonded_at_start = true;
+    ++created;
+  }
+  return created;
 }
 
 StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
@@ -239,6 +377,7 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
   } else {
     problem_.emplace(2, shared_reference(delassus_), shared_reference(free_velocity_), friction_);
     ContactProblem& problem = *problem_;
+    if (options_.interactions) problem.set_laws(laws_, law_index_);
     problem.title = "Moreau-Jean step " + std::to_string(record.step);
     problem.description = "2D contact problem of step " + std::to_string(record.step) +
                           " (t = " + number(time_) + " s to " + number(time_ + h) +
@@ -270,6 +409,7 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
                   (where.empty() ? "" : "; " + where));
     }
   }
+  if (!contacts.empty() && options_.interactions) update_bonds(record);
   record.seconds_solve = seconds_since(start);
 
   start = Clock::now();
@@ -299,6 +439,7 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
     state_.angles[k] += h * mean[2];
     state_.velocities[k] = next;
   }
+  for (const PersistentContact& contact : contacts) record.bonds += contact.bond.active();
   time_ += h;
   ++steps_;
   record.time = time_;

@@ -28,18 +28,17 @@
 // one g* = 0 exactly. Overlap only comes from a pair already overlapping or closing faster than
 // the alert distance per step; max(g*, 0) then stops it from growing, it does not push out.
 //
-// Where the time goes (deposited packings under gravity, NSGS to 1e-4, Release, one shared
-// core; tests/test_dynamics.cpp "[dynamics_cost]"): 1000 discs / 1984 contacts: detect 0.2 ms,
-// assemble 1.3–5.5 ms (pattern rebuilt: near misses open, so the set changes), update 0.1 ms,
-// solve 7–36 s (64 000–307 000 NSGS sweeps, fewer each step from the warm start); 4000 discs /
-// 7965 contacts: detect 0.8 ms, assemble 16 ms, update 0.4 ms, solve 0.9–41 s. Detection and
-// assembly are O(N) and negligible; the contact solve is the whole cost of a dense step.
+// Where the time goes: detection (cell lists) ≈ 0.22–0.25 µs per disc and assembly ≈ 2 µs per
+// disc when the pattern is rebuilt, 0.2–0.4 µs when it is kept, flat from 1k to 64k discs; the
+// contact solve of a dense packing is the whole cost of a step (NSGS: seconds at 4k, minutes at
+// 64k). Measured by perf/step_benchmark.cpp, numbers and machine in docs/dynamics-benchmark.md.
 
 #include "assembly/body_state.hpp"
 #include "assembly/cell_list.hpp"
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/contact_set.hpp"
 #include "assembly/delassus_assembly.hpp"
+#include "assembly/interaction_table.hpp"
 #include "solvers/contact_solver.hpp"
 
 #include <functional>
@@ -59,6 +58,9 @@ struct MoreauJeanOptions {
   double friction = 0.3;         // μ between discs
   double wall_friction = 0.3;    // μ between a disc and a wall
   bool warm_start = true;        // start each solve from the contacts' previous r
+  // Laws per pair of phases (bonds, cohesion, μ). Null: Signorini–Coulomb everywhere with
+  // `friction` and `wall_friction`.
+  std::shared_ptr<const InteractionTable> interactions;
 };
 
 // What one step did and where its time went.
@@ -73,6 +75,8 @@ struct StepRecord {
   std::string reason;           // the solver's reason, or NO_CONTACTS
   int iterations = 0;
   double error = 0.0;  // common error of the impulse used
+  int bonds = 0;       // cohesive zone bonds alive after the step
+  int broken = 0;      // bonds broken in this step
   double seconds_detect = 0.0;
   double seconds_assemble = 0.0;
   double seconds_solve = 0.0;
@@ -93,6 +97,14 @@ class MoreauJeanStepper {
   // One step with `solver` (its type, tolerance and budgets as configured; the initial-guess
   // flag is set here from options.warm_start). Throws Error if the solve is not converged.
   StepRecord step(ContactSolver& solver);
+
+  // Bonds every pair (contactor–contactor of two bodies, contactor–wall) within
+  // `bonding_distance` at the current configuration whose phases have a bond in
+  // options.interactions: β = 1, g₀ = the pair's gap, δ_t = 0, S = InteractionTable::bond_area.
+  // Pairs of two immobile bodies are bonded too (a driven opening test needs them). Returns the
+  // number of bonds created. Throws Error without an interaction table or for a negative or
+  // non-finite distance.
+  int create_bonds(double bonding_distance);
 
   const BodyState& state() const { return state_; }
   BodyState& state() { return state_; }  // for scenes that change imposed values between steps
@@ -116,10 +128,15 @@ class MoreauJeanStepper {
   double current_gap(const ContactKey& key) const;
 
  private:
+  void update_contactor_geometry();  // centres_ and radii_ at the current configuration
   void detect(StepRecord& record);
   // Wall `index` with its carrier (if any) at `body_positions`.
   Wall wall_at(int index, std::span<const Eigen::Vector2d> body_positions) const;
   void assemble(StepRecord& record);
+  // The law of each contact for this step (options.interactions), into laws_ / law_index_.
+  void choose_laws();
+  // β and δ of the bonds after a converged solve, from u = W r + q.
+  void update_bonds(StepRecord& record);
 
   BodyState state_;
   std::vector<Wall> walls_;
@@ -152,6 +169,14 @@ class MoreauJeanStepper {
   OwnedVec free_velocity_;
   OwnedVec impulse_;
   std::optional<ContactProblem> problem_;
+  // Law choice of the step: the table handed to the problem, each contact's index into it, the
+  // cohesive zone law of each bonded contact (null otherwise), the per-pair cohesive laws.
+  LawTable laws_;
+  std::vector<int> law_index_;
+  std::vector<std::shared_ptr<const CohesiveZoneLaw2D>> bond_laws_;
+  std::vector<int> cohesion_law_of_pair_;
+  std::vector<ContactKey> bonded_keys_;
+  OwnedVec velocity_;  // u = W r + q for the bond update
   FailureHandler failure_handler_;
 };
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -517,6 +518,18 @@ ContactProblem assemble_packing_problem(const DiscPacking& packing,
 
 ContactProblem make_disc_packing_problem(const DiscPackingParameters& parameters) {
   return assemble_packing_problem(generate_disc_packing(parameters), parameters);
+}
+
+BodyState packing_body_state(const DiscPacking& packing, double gravity, bool top_down) {
+  std::vector<int> order(packing.discs.size());
+  std::iota(order.begin(), order.end(), 0);
+  if (top_down)
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int i, int j) { return packing.centres[i].y() > packing.centres[j].y(); });
+  BodyState state;
+  state.gravity = {0.0, -gravity};
+  for (const int k : order) state.add_disc(packing.discs[k], packing.centres[k]);
+  return state;
 }
 
 }  // namespace delassus

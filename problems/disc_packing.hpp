@@ -42,6 +42,7 @@
 // 200-disc periodic bed stays at rest at μ = 1, while at μ = 0.3 a few discs slip
 // (tests/test_periodic_packing.cpp).
 
+#include "assembly/body_state.hpp"
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/delassus_assembly.hpp"
 #include "assembly/disc.hpp"
@@ -129,6 +130,11 @@ std::vector<DiscVector> packing_free_velocities(const DiscPacking& packing,
 // a title and a description of the scene.
 ContactProblem assemble_packing_problem(const DiscPacking& packing,
                                         const DiscPackingParameters& parameters);
+
+// The packing's discs as free bodies of a time-stepping state under gravity (−y), at rest;
+// `top_down`: numbered from the highest centre down (NSGS sweeps contacts by body a, so it then
+// carries the weight from the free surface to the floor in one sweep), else in deposition order.
+BodyState packing_body_state(const DiscPacking& packing, double gravity, bool top_down);
 
 // generate_disc_packing, then assemble_packing_problem.
 ContactProblem make_disc_packing_problem(const DiscPackingParameters& parameters = {});

@@ -199,15 +199,9 @@ TEST_CASE("a periodic packing stays at rest in the periodic Moreau-Jean stepper"
   parameters.discs = 200;
   parameters.box_width = 12.0;
   const DiscPacking packing = generate_disc_packing(parameters);
-  // Numbered from the top down, so NSGS (which sweeps the contacts by body a) carries the
-  // weight from the free surface to the floor in one sweep (perf/step_benchmark.cpp).
-  std::vector<int> order(packing.discs.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int i, int j) { return packing.centres[i].y() > packing.centres[j].y(); });
-  BodyState state;
-  state.gravity = {0.0, -parameters.gravity};
-  for (const int k : order) state.add_disc(packing.discs[k], packing.centres[k]);
+  // Numbered from the top down, so NSGS carries the weight down the bed in one sweep.
+  BodyState state = packing_body_state(packing, parameters.gravity, true);
+  const std::vector<Eigen::Vector2d> initial_positions = state.positions;
   MoreauJeanOptions options;
   options.time_step = parameters.time_step;
   options.alert_distance = packing.alert_distance;
@@ -248,7 +242,7 @@ TEST_CASE("a periodic packing stays at rest in the periodic Moreau-Jean stepper"
   CHECK(max_speed <= speed_level);
   // And they stayed put: no disc moved more than that speed over the steps.
   double moved = 0.0;
-  for (std::size_t k = 0; k < order.size(); ++k)
-    moved = std::max(moved, (stepper.state().positions[k] - packing.centres[order[k]]).norm());
+  for (std::size_t k = 0; k < initial_positions.size(); ++k)
+    moved = std::max(moved, (stepper.state().positions[k] - initial_positions[k]).norm());
   CHECK(moved <= kSteps * h * speed_level);
 }
