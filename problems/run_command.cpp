@@ -1,4 +1,4 @@
-// delassus run -scene drop|incline|column|chain|packing [-steps N] [-dt h] [-theta θ] [scene
+// delassus run -scene drop|incline|column|chain|packing|bond [-steps N] [-dt h] [-theta θ] [scene
 // options]
 // [-output RUN.h5 [-output_every K]] [-cs_dump_steps a:b:k [-cs_dump_prefix P]]
 // [-cs_… solver options]: runs a validation scene of the NSCD time stepper
@@ -43,6 +43,7 @@ struct RunOptions {
   ColumnParameters column;
   ChainParameters chain;
   PackingSceneParameters packing;
+  BondSceneParameters bond;
 
   // The stepping of the scene named by -scene (drop's for an unknown name, refused later).
   SceneStepping& stepping_of_scene() {
@@ -50,6 +51,7 @@ struct RunOptions {
     if (scene == "column") return column.stepping;
     if (scene == "chain") return chain.stepping;
     if (scene == "packing") return packing.stepping;
+    if (scene == "bond") return bond.stepping;
     return drop.stepping;
   }
 };
@@ -108,8 +110,8 @@ PetscErrorCode read_run_options(RunOptions* options) {
   char scene[64] = "drop";
   PetscBool set = PETSC_FALSE;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Run a validation scene of NSCD dynamics", "run");
-  PetscCall(PetscOptionsString("-scene", "Scene: drop, incline, column, chain or packing", "run",
-                               scene, scene, sizeof scene, &set));
+  PetscCall(PetscOptionsString("-scene", "Scene: drop, incline, column, chain, packing or bond",
+                               "run", scene, scene, sizeof scene, &set));
   options->scene = scene;
   PetscCall(stepping_options(PetscOptionsObject, &options->stepping_of_scene()));
 
@@ -174,6 +176,26 @@ PetscErrorCode read_run_options(RunOptions* options) {
                         &packing.force));
   PetscCall(int_option(PetscOptionsObject, "-packing_seed", "packing: seed of the deposition",
                        &packing.seed));
+  BondSceneParameters& bond = options->bond;
+  PetscCall(
+      real_option(PetscOptionsObject, "-bond_stiffness", "bond: Cn = Ct, Pa/m", &bond.stiffness));
+  PetscCall(real_option(PetscOptionsObject, "-bond_energy", "bond: decohesion energy w, J/m^2",
+                        &bond.energy));
+  PetscCall(real_option(PetscOptionsObject, "-bond_viscosity", "bond: viscosity b, J s/m^2",
+                        &bond.viscosity));
+  PetscCall(real_option(PetscOptionsObject, "-bond_cutoff", "bond: adhesion below which it breaks",
+                        &bond.cutoff));
+  PetscCall(
+      real_option(PetscOptionsObject, "-bond_speed", "bond: driving speed V, m/s", &bond.speed));
+  PetscCall(real_option(PetscOptionsObject, "-bond_angle",
+                        "bond: path angle from the normal, degrees (0 opening, 90 shear)",
+                        &bond.angle_degrees));
+  PetscCall(real_option(PetscOptionsObject, "-bond_unload_at",
+                        "bond: reverse at this opening in units of sqrt(w/C) (0: never)",
+                        &bond.unload_at));
+  PetscCall(real_option(PetscOptionsObject, "-bond_radius", "bond: disc radius, m", &bond.radius));
+  PetscCall(
+      real_option(PetscOptionsObject, "-bond_depth", "bond: out-of-plane depth, m", &bond.depth));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -230,6 +252,10 @@ class RunRecorder {
         ++dumped_;
     };
     return observer;
+  }
+
+  void scene_series(const std::string& name, const std::vector<double>& values) {
+    if (output_) output_->scene_series(name, values);
   }
 
   // After the scene returned: the file renamed into place.
@@ -332,9 +358,25 @@ int run_run_command() {
         r.inertial_force, r.max_overlap, r.max_speed);
     print_totals(r.totals);
     recorder.finish();
+  } else if (scene == "bond") {
+    const BondSceneResult r = run_bond_scene(options.bond, solver, observer);
+    std::printf(
+        "bond: %s after %d steps; peak traction %.6g Pa at |delta| = %.6g m (analytic sqrt(w C) = "
+        "%.6g Pa at sqrt(w/C) = %.6g m); work %.6g J/m^2 (analytic w (1 - cutoff/2) = %.6g); "
+        "softening w^2/(C delta^3) within %.3g past 1.5 sqrt(w/C)\n",
+        r.broken ? "broken" : "not broken", r.totals.steps, r.peak_traction, r.peak_opening,
+        r.analytic_peak_traction, r.analytic_peak_opening, r.energy, r.analytic_energy,
+        r.max_softening_deviation);
+    print_totals(r.totals);
+    recorder.scene_series("opening", r.opening);
+    recorder.scene_series("shear", r.shear);
+    recorder.scene_series("traction_normal", r.traction_normal);
+    recorder.scene_series("traction_shear", r.traction_shear);
+    recorder.scene_series("adhesion", r.adhesion);
+    recorder.finish();
   } else {
     throw Error("option -scene: value '" + scene +
-                "' is not allowed; must be drop, incline, column, chain or packing");
+                "' is not allowed; must be drop, incline, column, chain, packing or bond");
   }
   return 0;
 }

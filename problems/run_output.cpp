@@ -242,6 +242,18 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
               owners.data());
 }
 
+void RunOutput::scene_series(const std::string& name, const std::vector<double>& values) {
+  if (H5Lexists(file_.get(), "/scene", H5P_DEFAULT) <= 0) {
+    const Hdf5Handle created =
+        hdf5_group_handle(H5Gcreate2(file_.get(), "/scene", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    if (!created) fail(path_, "group /scene");
+  }
+  const Hdf5Handle group = hdf5_group_handle(H5Gopen2(file_.get(), "/scene", H5P_DEFAULT));
+  if (!group) fail(path_, "group /scene");
+  write_array(path_, group.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.size(), 0,
+              values.data());
+}
+
 void RunOutput::finish() {
   flush_rows();
   if (file_.close() < 0) fail(path_, "closing the temporary file failed");

@@ -9,6 +9,8 @@
 //   /snapshots/NNNNNN  attributes step and time; datasets positions (bodies × 2, m), angles
 //                   (rad), velocities (bodies × 3: v_x, v_y, ω), contactor_centres
 //                   (contactors × 2, m), contactor_radii (m), contactor_bodies
+//   /scene/<name>   a scene's own measures, one value per step (e.g. the bond scene's opening
+//                   and traction)
 // Snapshots are taken before the first step (000000), every `snapshot_every` steps, and after
 // the last step.
 //
@@ -43,6 +45,8 @@ class RunOutput {
 
   void append(const StepRecord& record);
   void snapshot(const BodyState& state, int step, double time);
+  // A scene's own measure over the run, as /scene/<name> (1D doubles).
+  void scene_series(const std::string& name, const std::vector<double>& values);
   // Writes what is buffered, closes, renames onto `path`. Throws Error on failure.
   void finish();
 

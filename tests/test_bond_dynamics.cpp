@@ -8,10 +8,14 @@
 // h V = δ_c / 1000 (the law-level tests show the error is first order in h V / δ_c: 1.3e-3).
 
 #include "assembly/moreau_jean.hpp"
+#include "cli_runner.hpp"
+#include "hdf5_dataset.hpp"
+#include "scratch_directory.hpp"
 #include "solvers/contact_solver.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -189,4 +193,24 @@ TEST_CASE("bonds stay contacts beyond the alert distance until they break", "[bo
   CHECK(stepper.current_gap(stepper.contact_set().contacts()[0].key) > 5 * 1e-7);
   CHECK(stepper.contact_set().contacts()[0].bond.active());
   CHECK_THROWS(MoreauJeanStepper(BodyState{}, {}, MoreauJeanOptions{}).create_bonds(1e-9));
+}
+
+TEST_CASE("delassus run -scene bond writes its curve and refuses a bad path",
+          "[bond_dynamics][cli]") {
+  const auto directory = delassus::testing::scratch_directory("bond_scene");
+  const std::string output = (directory / "bond.h5").string();
+  const auto run = delassus::testing::run_cli("run -scene bond -dt 1e-5 -output " + output);
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK_THAT(run.output, Catch::Contains("bond: broken after 3163 steps"));
+  const auto opening = delassus::testing::read_dataset<double>(output, "/scene/opening");
+  const auto traction = delassus::testing::read_dataset<double>(output, "/scene/traction_normal");
+  REQUIRE(opening.size() == 3163);
+  REQUIRE(traction.size() == 3163);
+  // At h V = δ_c / 100 the peak is within 1 % (docs/wear-laws.md, h table).
+  CHECK_THAT(*std::max_element(traction.begin(), traction.end()),
+             WithinRel(std::sqrt(kEnergy * kStiffness), 1.01e-2));
+  const auto bad = delassus::testing::run_cli("run -scene bond -bond_angle 100");
+  CHECK(bad.status == 1);
+  CHECK_THAT(bad.output, Catch::Contains("option -bond_angle: value 100 is not allowed"));
 }

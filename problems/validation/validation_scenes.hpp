@@ -201,6 +201,43 @@ struct PackingSceneResult {
 PackingSceneResult run_packing_scene(const PackingSceneParameters& parameters,
                                      ContactSolver& solver, const SceneObserver& observer = {});
 
+// (f) One cohesive zone bond (laws/cohesive_zone_law.hpp) between a disc and the fixed floor,
+// opened by driving the disc at constant speed V along a path at angle φ from the normal
+// (φ = 0: pure opening, 90°: pure shear, between: mixed), until it breaks at the cut-off. With
+// C_n = C_t = C the radial paths share one analytic curve in |δ|: elastic C |δ| up to the peak
+// √(w C) at |δ| = √(w / C), then w² / (C |δ|³), and the work to full separation w per area.
+// The default h V = δ_c / 1000. Optionally the path reverses at `unload_at` δ_c and comes back
+// to the floor (elastic unloading with β² C, β frozen).
+struct BondSceneParameters {
+  SceneStepping stepping{0, 1e-6, 0.5};  // steps 0: until the bond breaks (at most 10⁷)
+  double stiffness = 1e12;               // -bond_stiffness: C_n = C_t, Pa/m
+  double energy = 1.0;                   // -bond_energy: w, J/m²
+  double viscosity = 0.0;                // -bond_viscosity: b, J·s/m²
+  double cutoff = 1e-3;                  // -bond_cutoff: β below it breaks
+  double speed = 1e-3;                   // -bond_speed: V, m/s
+  double angle_degrees = 0.0;            // -bond_angle: φ, degrees in [0, 90]
+  double unload_at = 0.0;                // -bond_unload_at: reverse at this |δ| / δ_c (0: never)
+  double radius = 1e-3;                  // -bond_radius, m
+  double depth = 1e-3;                   // -bond_depth: t, m (S = t R)
+};
+
+struct BondSceneResult {
+  double area = 0.0;                     // S, m²
+  double peak_traction = 0.0;            // max |traction|, Pa
+  double peak_opening = 0.0;             // |δ| there, m
+  double analytic_peak_traction = 0.0;   // √(w C)
+  double analytic_peak_opening = 0.0;    // √(w / C)
+  double energy = 0.0;                   // ∫ traction · dδ, J/m²
+  double analytic_energy = 0.0;          // w (1 − β_cut / 2): the work up to the cut-off
+  double max_softening_deviation = 0.0;  // max relative |traction − w²/(C|δ|³)| past 1.5 δ_c
+  bool broken = false;
+  std::vector<double> opening, shear, traction_normal, traction_shear, adhesion;  // per step
+  RunTotals totals;
+};
+
+BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSolver& solver,
+                               const SceneObserver& observer = {});
+
 // Adds one step's record to the totals.
 void accumulate(RunTotals& totals, const StepRecord& record);
 
