@@ -40,10 +40,12 @@ add_library(delassus_assembly STATIC ${DELASSUS_ASSEMBLY_SOURCES})
 target_link_libraries(delassus_assembly PUBLIC delassus_solvers PRIVATE delassus_warnings)
 
 # problems/: scenes and commands; they wire the other folders together.
-file(GLOB DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/*.cpp ${PROJECT_SOURCE_DIR}/problems/validation/*.cpp)
+file(GLOB DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/*.cpp ${PROJECT_SOURCE_DIR}/problems/validation/*.cpp ${PROJECT_SOURCE_DIR}/problems/wear/*.cpp)
 list(FILTER DELASSUS_PROBLEM_SOURCES EXCLUDE REGEX ".*/delassus_main\\.cpp$")
 add_library(delassus_problems STATIC ${DELASSUS_PROBLEM_SOURCES})
 target_link_libraries(delassus_problems PUBLIC delassus_assembly PRIVATE delassus_warnings)
+# The wear run draws its figures with tools/plot_wear.py (Debian's python3, matplotlib, h5py).
+target_compile_definitions(delassus_problems PRIVATE DELASSUS_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
 add_executable(delassus problems/delassus_main.cpp)
 target_link_libraries(delassus PRIVATE delassus_problems delassus_warnings)

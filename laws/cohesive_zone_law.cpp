@@ -214,6 +214,60 @@ LocalSolveResult CohesiveZoneLaw2D::do_solve_local(const double* delassus_block,
   return best_result;
 }
 
+// The header's "LCP form": unknowns ordered (s_n, [σ, λ], [π], [η⁺, η⁻]).
+std::optional<LcpForm> CohesiveZoneLaw2D::do_lcp_form(double mu) const {
+  const double rate = step_.jump_rate;
+  const double normal_spring = spring_scale_ * parameters_.normal_stiffness;          // k_n
+  const double tangential_spring = spring_scale_ * parameters_.tangential_stiffness;  // k_t
+  const bool moving_springs = rate > 0.0 && spring_scale_ > 0.0;
+  const bool friction = mu > 0.0;
+  const int signorini_unknowns = friction ? 3 : 1;
+  const int normal = signorini_unknowns;                          // π
+  const bool has_normal = moving_springs && normal_spring > 0.0;  // always, C_n > 0
+  const bool has_tangential = moving_springs && tangential_spring > 0.0;
+  const int tangential = normal + (has_normal ? 1 : 0);  // η⁺, then η⁻
+  const int unknowns = tangential + (has_tangential ? 2 : 0);
+
+  LcpForm form;
+  form.impulse_from_unknowns = Eigen::MatrixXd::Zero(2, unknowns);
+  form.slack_from_velocity = Eigen::MatrixXd::Zero(unknowns, 2);
+  form.slack_from_unknowns = Eigen::MatrixXd::Zero(unknowns, unknowns);
+  form.slack_offset = Eigen::VectorXd::Zero(unknowns);
+  // Signorini–Coulomb on s: laws/signorini_coulomb_2d.cpp for μ > 0, s_n ⊥ u_n with s_t = 0
+  // for μ = 0 (one unknown, free of that form's μ = 0 degeneracy).
+  form.impulse_from_unknowns(0, 0) = 1.0;
+  form.slack_from_velocity(0, 0) = 1.0;
+  if (friction) {
+    form.impulse_from_unknowns(1, 0) = -mu;
+    form.impulse_from_unknowns(1, 1) = 1.0;
+    form.slack_from_velocity(1, 1) = 1.0;
+    form.slack_from_unknowns(1, 2) = 1.0;
+    form.slack_from_unknowns(2, 0) = 2.0 * mu;
+    form.slack_from_unknowns(2, 1) = -1.0;
+  }
+  if (has_normal) {  // π = k_n ⟨δ_end,n⟩₊
+    form.impulse_from_unknowns(0, normal) = -1.0;
+    form.slack_from_velocity(normal, 0) = -1.0;
+    form.slack_from_unknowns(normal, normal) = 1.0 / (normal_spring * rate);
+    form.slack_offset(normal) = -step_.predicted_jump(0) / rate;
+  }
+  if (has_tangential) {  // η⁺ = ⟨k_t δ_end,t⟩₊, η⁻ = ⟨−k_t δ_end,t⟩₊
+    const double compliance = 1.0 / (tangential_spring * rate);
+    for (int k = 0; k < 2; ++k) {
+      const double sign = k == 0 ? 1.0 : -1.0;
+      form.impulse_from_unknowns(1, tangential + k) = -sign;
+      form.slack_from_velocity(tangential + k, 1) = -sign;
+      form.slack_from_unknowns(tangential + k, tangential + k) = compliance;
+      form.slack_offset(tangential + k) = -sign * step_.predicted_jump(1) / rate;
+    }
+  }
+  if (!moving_springs && spring_scale_ > 0.0)  // jump_rate = 0: R_coh is a constant
+    form.impulse_offset = -branch(step_.predicted_jump(0) > 0.0).constant;
+  // k θh so small that 1/(k θh) or δ/θh overflow: no finite form (refused, never rounded).
+  if (!form.slack_from_unknowns.allFinite() || !form.slack_offset.allFinite()) return std::nullopt;
+  return form;
+}
+
 void CohesiveZoneLaw2D::do_natural_map_residual(const double* impulse, const double* velocity,
                                                 double mu, double* residual) const {
   const Vector u = Eigen::Map<const Vector>(velocity);

@@ -41,6 +41,29 @@
 // must equal parameters.friction (check_friction_coefficient refuses any other value, so a
 // problem whose friction vector disagrees with its law table fails validate()).
 //
+// LCP form (lemke, enum, vi and tao through solvers/contact_lcp.hpp). The law is polyhedral, so
+// it is an LCP exactly, with the spring impulses as extra unknowns. With k = h S β² (C_n, C_t),
+// θh = jump_rate > 0 and x_t = k_t δ_end,t, unknowns z = (s_n, [σ, λ], π, η⁺, η⁻) ≥ 0 and
+//   r = (s_n − π,  s_t − (η⁺ − η⁻)),  s_t = −μ s_n + σ          (s_t = 0, no σ, λ, when μ = 0)
+//   w_sn = u_n,  w_σ = u_t + λ,  w_λ = 2μ s_n − σ                 (Signorini–Coulomb's form on s)
+//   w_π  =  π / (k_n θh) − u_n − δ_pred,n / θh  = (π − k_n δ_end,n) / (k_n θh)
+//   w_η+ = η⁺ / (k_t θh) − u_t − δ_pred,t / θh  = (η⁺ − x_t) / (k_t θh)
+//   w_η− = η⁻ / (k_t θh) + u_t + δ_pred,t / θh  = (η⁻ + x_t) / (k_t θh).
+// Each spring pair y ≥ 0 ⊥ y − x ≥ 0 has the one solution y = ⟨x⟩₊ (y > 0 forces y = x > 0,
+// y = 0 needs x ≤ 0), so π = k_n ⟨δ_end,n⟩₊, η⁺ = ⟨x_t⟩₊, η⁻ = ⟨−x_t⟩₊ and η⁺ − η⁻ = x_t
+// exactly: r = s + R_coh(u) with s solving Signorini–Coulomb. Conversely every solution of the
+// law gives z (π, η± as above; σ, λ as in laws/signorini_coulomb_2d.cpp): the two are the same
+// problem. The −δ terms are LcpForm::slack_offset. The slacks are divided by k θh so that they
+// are velocities like u_n and C = Pᵀ on the spring rows: for μ = 0 the global
+// M = Pᵀ W P + diag(0, 1/(k_n θh), 1/(k_t θh), 1/(k_t θh)) is symmetric positive semidefinite
+// (a convex QP), positive definite on the spring unknowns, which are unique. The tangential
+// spring is split in two one-sided pairs rather than a free η = η⁺ − η⁻ with two opposite
+// inequalities, which would leave η⁺ + η⁻ undetermined and M singular.
+// Rows drop out where a spring is constant or absent: β = 0 is Signorini–Coulomb's form; C_t = 0
+// drops η±; jump_rate = 0 makes both springs constant, R_coh = −(k_n ⟨δ_pred,n⟩₊, k_t δ_pred,t),
+// an LcpForm::impulse_offset. Where 1/(k θh) or δ_pred/θh overflow (k θh below ~1e-308) there
+// is no finite form and lcp_form returns std::nullopt.
+//
 // What the stepper stores per bond: β (adhesion), δ (the jump, 2 components), S (area); per step
 // it builds one CohesiveZoneLaw2D from (parameters, CohesiveBondStep{β, S, δ_predicted,
 // jump_rate, h}), solves, then sets δ ← δ_end(u) (jump_at_end) and β ← updated_adhesion(…). When
@@ -126,7 +149,8 @@ class CohesiveZoneLaw2D final : public InteractionLaw {
   void do_fischer_burmeister(const double* impulse, const double* velocity, double mu,
                              double* residual, double* jacobian_impulse,
                              double* jacobian_velocity) const override;
-  // No LCP form: r = s + R_coh(u) depends on u, which LcpForm (r = P z) cannot express.
+  // The exact LCP form of the header's "LCP form" paragraph (1 to 6 unknowns).
+  std::optional<LcpForm> do_lcp_form(double mu) const override;
 
  private:
   // R_coh = −constant − diag(stiffness) u on the branch (normal spring active or not).

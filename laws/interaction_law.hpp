@@ -27,15 +27,17 @@ struct LocalSolveResult {
 };
 
 // A polyhedral law written as a linear complementarity problem per contact:
-//   z ≥ 0,  w = C u + D z ≥ 0,  zᵀw = 0,   with the impulse r = P z + e.
-// With u = W r + q this gives the global LCP  M = C W P + D,  q_lcp = C (q + W e)  (block by
+//   z ≥ 0,  w = C u + D z + c ≥ 0,  zᵀw = 0,   with the impulse r = P z + e.
+// With u = W r + q this gives the global LCP  M = C W P + D,  q_lcp = C (q + W e) + c  (block by
 // block, e stacked over the contacts). e is a constant impulse offset (the cohesive shift −γ h e_n
-// of laws/cohesive_contact_law.hpp); empty means e = 0.
+// of laws/cohesive_contact_law.hpp), c a constant slack offset (the predicted jump of the
+// cohesive zone spring, laws/cohesive_zone_law.hpp); empty means zero.
 struct LcpForm {
   Eigen::MatrixXd impulse_from_unknowns;  // P: dimension × unknowns
   Eigen::MatrixXd slack_from_velocity;    // C: unknowns × dimension
   Eigen::MatrixXd slack_from_unknowns;    // D: unknowns × unknowns
   Eigen::VectorXd impulse_offset;         // e: dimension entries, or empty for none
+  Eigen::VectorXd slack_offset;           // c: unknowns entries, or empty for none
   int unknowns() const { return static_cast<int>(slack_from_unknowns.rows()); }
 };
 

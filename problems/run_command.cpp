@@ -14,12 +14,15 @@
 #include "problems/problem_dumps.hpp"
 #include "problems/run_output.hpp"
 #include "problems/validation/validation_scenes.hpp"
+#include "problems/wear/wear_scene.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 
 #include <petscsys.h>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +47,8 @@ struct RunOptions {
   ChainParameters chain;
   PackingSceneParameters packing;
   BondSceneParameters bond;
+  WearParameters wear;
+  bool wear_figures = true;  // -wear_figures: draw the figures of -output at the end
 
   // The stepping of the scene named by -scene (drop's for an unknown name, refused later).
   SceneStepping& stepping_of_scene() {
@@ -52,6 +57,7 @@ struct RunOptions {
     if (scene == "chain") return chain.stepping;
     if (scene == "packing") return packing.stepping;
     if (scene == "bond") return bond.stepping;
+    if (scene == "wear") return wear.stepping;
     return drop.stepping;
   }
 };
@@ -105,13 +111,56 @@ PetscErrorCode stepping_options(PetscOptionItems* PetscOptionsObject, SceneStepp
   PetscFunctionReturn(0);
 }
 
+// The wear case's options, in its units (µm, µs, ng: problems/wear/wear_scene.hpp).
+PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters* wear) {
+  PetscFunctionBeginUser;
+  const struct {
+    const char* name;
+    const char* help;
+    double* value;
+  } reals[] = {
+      {"-wear_length", "wear: sample length L, um", &wear->length},
+      {"-wear_height", "wear: sample height H, um", &wear->height},
+      {"-wear_radius", "wear: mean disc radius, um", &wear->mean_radius},
+      {"-wear_polydispersity", "wear: radii uniform in R (1 -/+ p)", &wear->polydispersity},
+      {"-wear_density", "wear: density, ng/um^3 (2.5e-3 = 2500 kg/m^3)", &wear->density},
+      {"-wear_depth", "wear: out-of-plane depth t, um", &wear->depth},
+      {"-wear_inclusion_fraction", "wear: area fraction of inclusions", &wear->inclusion_fraction},
+      {"-wear_inclusion_width", "wear: width of an inclusion band, um", &wear->inclusion_width},
+      {"-wear_force", "wear: normal force F on the upper body, uN (1e6 uN = 1 N)", &wear->force},
+      {"-wear_speed", "wear: sliding velocity V of the lower body, m/s", &wear->speed},
+      {"-wear_matrix_stiffness", "wear: CZM C matrix-matrix, MPa/um", &wear->matrix_stiffness},
+      {"-wear_inclusion_stiffness", "wear: CZM C inclusion-inclusion, MPa/um",
+       &wear->inclusion_stiffness},
+      {"-wear_interface_stiffness", "wear: CZM C matrix-inclusion, MPa/um",
+       &wear->interface_stiffness},
+      {"-wear_upper_stiffness", "wear: CZM C sample-upper body, MPa/um", &wear->upper_stiffness},
+      {"-wear_energy", "wear: CZM decohesion energy w, J/m^2", &wear->energy},
+      {"-wear_cutoff", "wear: adhesion below which a bond breaks", &wear->cutoff},
+      {"-wear_cohesion", "wear: cohesion gamma between debris, uN", &wear->cohesion},
+      {"-wear_lower_cohesion", "wear: cohesion gamma sample-lower body, uN", &wear->lower_cohesion},
+      {"-wear_cohesion_distance", "wear: attraction distance d_w, um", &wear->cohesion_distance},
+      {"-wear_bonding_distance", "wear: pairs closer than this are bonded at t = 0, um",
+       &wear->bonding_distance},
+  };
+  for (const auto& option : reals)
+    PetscCall(real_option(PetscOptionsObject, option.name, option.help, option.value));
+  PetscCall(int_option(PetscOptionsObject, "-wear_geometry",
+                       "wear: 0 homogeneous, 1 mixed, 2 short, 3 long inclusions",
+                       &wear->geometry));
+  PetscCall(
+      int_option(PetscOptionsObject, "-wear_seed", "wear: seed of the deposition", &wear->seed));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode read_run_options(RunOptions* options) {
   PetscFunctionBeginUser;
   char scene[64] = "drop";
   PetscBool set = PETSC_FALSE;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Run a validation scene of NSCD dynamics", "run");
-  PetscCall(PetscOptionsString("-scene", "Scene: drop, incline, column, chain, packing or bond",
-                               "run", scene, scene, sizeof scene, &set));
+  PetscCall(PetscOptionsString("-scene",
+                               "Scene: drop, incline, column, chain, packing, bond or wear", "run",
+                               scene, scene, sizeof scene, &set));
   options->scene = scene;
   PetscCall(stepping_options(PetscOptionsObject, &options->stepping_of_scene()));
 
@@ -196,6 +245,12 @@ PetscErrorCode read_run_options(RunOptions* options) {
   PetscCall(real_option(PetscOptionsObject, "-bond_radius", "bond: disc radius, m", &bond.radius));
   PetscCall(
       real_option(PetscOptionsObject, "-bond_depth", "bond: out-of-plane depth, m", &bond.depth));
+  PetscCall(wear_options(PetscOptionsObject, &options->wear));
+  PetscBool figures = options->wear_figures ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-wear_figures",
+                             "wear: draw PNG figures of -output with tools/plot_wear.py", "run",
+                             figures, &figures, &set));
+  options->wear_figures = figures == PETSC_TRUE;
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -241,6 +296,7 @@ class RunRecorder {
       }
     };
     observer.stepped = [this](const MoreauJeanStepper& stepper, const StepRecord& record) {
+      report_progress(record);
       if (output_) {
         output_->append(record);
         const bool periodic = files_.output_every > 0 && record.step % files_.output_every == 0;
@@ -256,6 +312,19 @@ class RunRecorder {
 
   void scene_series(const std::string& name, const std::vector<double>& values) {
     if (output_) output_->scene_series(name, values);
+  }
+
+  // A line every 5 s of wall time: simulated time, steps per second, time left.
+  void report_progress(const StepRecord& record) {
+    const auto now = std::chrono::steady_clock::now();
+    if (record.step == 1) started_ = last_report_ = now;
+    if (now - last_report_ < std::chrono::seconds(5) || steps_ <= 0) return;
+    last_report_ = now;
+    const double elapsed = std::chrono::duration<double>(now - started_).count();
+    const double rate = record.step / elapsed;
+    std::fprintf(stderr, "  step %d/%d, t = %.6g, %.3g steps/s, %d contacts, about %.0f s left\n",
+                 record.step, steps_, record.time, rate, record.contacts,
+                 (steps_ - record.step) / rate);
   }
 
   // After the scene returned: the file renamed into place.
@@ -275,7 +344,23 @@ class RunRecorder {
   ProblemDumps dumps_;
   std::unique_ptr<RunOutput> output_;
   int dumped_ = 0;
+  std::chrono::steady_clock::time_point started_, last_report_;
 };
+
+// PREFIX-damage.png and PREFIX-particles.png beside RUN.h5 (PREFIX = RUN without .h5), by
+// tools/plot_wear.py. A figure that cannot be drawn does not undo the run: it says so and how
+// to draw it again.
+void draw_wear_figures(const std::string& output) {
+  std::string prefix = output;
+  if (prefix.size() > 3 && prefix.compare(prefix.size() - 3, 3, ".h5") == 0)
+    prefix.resize(prefix.size() - 3);
+  const std::string command = std::string("/usr/bin/python3 '") + DELASSUS_TOOLS_DIR +
+                              "/plot_wear.py' '" + output + "' '" + prefix + "'";
+  std::fflush(stdout);
+  if (std::system(command.c_str()) != 0)
+    std::fprintf(stderr, "delassus: warning: the figures were not drawn; run: %s\n",
+                 command.c_str());
+}
 
 std::string command_line() {
   char* all = nullptr;
@@ -294,7 +379,7 @@ int run_run_command() {
   // Defaults for small scenes solved to near rounding; -cs_tol / -cs_max_it override.
   solver.set_tolerance(1e-10);
   solver.set_max_iterations(100000);
-  if (options.scene == "packing") {
+  if (options.scene == "packing" || options.scene == "wear") {
     // A dense packing: NSGS stalls near 1e-7 on some steps (rank-deficient W), where the
     // proximal Newton finishes in well under a second (docs/run.md).
     solver.set_tolerance(1e-8);
@@ -374,9 +459,39 @@ int run_run_command() {
     recorder.scene_series("traction_shear", r.traction_shear);
     recorder.scene_series("adhesion", r.adhesion);
     recorder.finish();
+  } else if (scene == "wear") {
+    const WearResult r = run_wear_scene(options.wear, solver, observer);
+    const WearMeasures& last = r.series.back();
+    double friction = 0.0;  // mean over the second half of the run
+    const std::size_t half = r.series.size() / 2;
+    for (std::size_t k = half; k < r.series.size(); ++k) friction += r.series[k].friction;
+    friction /= static_cast<double>(r.series.size() - half);
+    std::printf(
+        "wear: %d discs (%d in inclusions), %d bonds at t = 0, %d contacts at the end; after %.4g "
+        "us: damage %.4f (matrix-matrix %.4f, matrix-inclusion %.4f, inclusion-inclusion %.4f), "
+        "%d third-body discs, mean friction (second half) %.4f\n",
+        r.discs, r.inclusion_discs, r.bonds, r.contacts, last.time, last.damage, last.damage_matrix,
+        last.damage_interface, last.damage_inclusion, last.third_body, friction);
+    print_totals(r.totals);
+    const auto column = [&](auto member) {
+      std::vector<double> values;
+      for (const WearMeasures& m : r.series) values.push_back(static_cast<double>(m.*member));
+      return values;
+    };
+    recorder.scene_series("time", column(&WearMeasures::time));
+    recorder.scene_series("damage", column(&WearMeasures::damage));
+    recorder.scene_series("damage_matrix", column(&WearMeasures::damage_matrix));
+    recorder.scene_series("damage_interface", column(&WearMeasures::damage_interface));
+    recorder.scene_series("damage_inclusion", column(&WearMeasures::damage_inclusion));
+    recorder.scene_series("friction", column(&WearMeasures::friction));
+    recorder.scene_series("third_body", column(&WearMeasures::third_body));
+    recorder.scene_series("upper_height", column(&WearMeasures::upper_height));
+    recorder.scene_series("particle_adhesion", r.particle_adhesion);
+    recorder.finish();
+    if (options.files.output && options.wear_figures) draw_wear_figures(*options.files.output);
   } else {
     throw Error("option -scene: value '" + scene +
-                "' is not allowed; must be drop, incline, column, chain, packing or bond");
+                "' is not allowed; must be drop, incline, column, chain, packing, bond or wear");
   }
   return 0;
 }

@@ -219,13 +219,14 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
     for (int dof = 0; dof < 3; ++dof) velocities[3 * k + dof] = state.velocities[k][dof];
   }
   std::vector<double> centres(2 * contactors), radii(contactors);
-  std::vector<long long> owners(contactors);
+  std::vector<long long> owners(contactors), phases(contactors);
   for (std::size_t c = 0; c < contactors; ++c) {
     const Eigen::Vector2d centre = state.contactor_centre(static_cast<int>(c));
     centres[2 * c] = centre.x();
     centres[2 * c + 1] = centre.y();
     radii[c] = state.contactors[c].radius;
     owners[c] = state.contactors[c].body;
+    phases[c] = state.contactors[c].phase;
   }
   const hid_t g = group.get();
   write_array(path_, g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, bodies, 2,
@@ -240,6 +241,8 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
               radii.data());
   write_array(path_, g, "contactor_bodies", H5T_STD_I64LE, H5T_NATIVE_LLONG, contactors, 0,
               owners.data());
+  write_array(path_, g, "contactor_phases", H5T_STD_I64LE, H5T_NATIVE_LLONG, contactors, 0,
+              phases.data());
 }
 
 void RunOutput::scene_series(const std::string& name, const std::vector<double>& values) {

@@ -8,7 +8,7 @@
 //                   reason (fixed strings of 32 bytes)
 //   /snapshots/NNNNNN  attributes step and time; datasets positions (bodies × 2, m), angles
 //                   (rad), velocities (bodies × 3: v_x, v_y, ω), contactor_centres
-//                   (contactors × 2, m), contactor_radii (m), contactor_bodies
+//                   (contactors × 2, m), contactor_radii (m), contactor_bodies, contactor_phases
 //   /scene/<name>   a scene's own measures, one value per step (e.g. the bond scene's opening
 //                   and traction)
 // Snapshots are taken before the first step (000000), every `snapshot_every` steps, and after

@@ -21,8 +21,14 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
       throw Error("contact " + std::to_string(alpha) + ": law " +
                   std::string(problem.law(alpha).name()) +
                   " with mu = " + std::to_string(friction[alpha]) +
-                  " has no LCP form (the law is not polyhedral, as a 3D friction cone, or its "
-                  "impulse depends on the velocity, as the cohesive zone spring)");
+                  " has no LCP form (the law is not polyhedral, as a 3D friction cone, or its form "
+                  "would overflow, as a cohesive zone spring with 1/(k jump_rate) beyond range)");
+    const Eigen::Index slack_entries = form->slack_offset.size();
+    if (slack_entries != 0 && slack_entries != form->unknowns())
+      throw Error("contact " + std::to_string(alpha) + ": law " +
+                  std::string(problem.law(alpha).name()) + " gives a slack offset of " +
+                  std::to_string(slack_entries) + " entries; must be empty or " +
+                  std::to_string(form->unknowns()) + " (its unknowns)");
     offset[alpha + 1] = offset[alpha] + form->unknowns();
     forms.push_back(std::move(*form));
   }
@@ -89,10 +95,12 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
     const std::vector<double> shift_values = vector_values(shift);
     for (std::size_t i = 0; i < q.size(); ++i) q[i] += shift_values[i];
   }
+  // q̂_α = C_α (q + W e)_α + c_α.
   std::vector<double> lcp_constant(n);
   for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
-    const Eigen::VectorXd block = forms[alpha].slack_from_velocity *
-                                  Eigen::Map<const Eigen::VectorXd>(q.data() + alpha * d, d);
+    Eigen::VectorXd block = forms[alpha].slack_from_velocity *
+                            Eigen::Map<const Eigen::VectorXd>(q.data() + alpha * d, d);
+    if (forms[alpha].slack_offset.size() > 0) block += forms[alpha].slack_offset;
     std::copy(block.data(), block.data() + block.size(), lcp_constant.begin() + offset[alpha]);
   }
   ContactLcp form{LcpProblem(std::move(matrix), vector_from_values(lcp_constant, 1)),

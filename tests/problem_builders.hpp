@@ -2,6 +2,7 @@
 // Small contact problems built from dense Eigen data, for tests.
 
 #include "solvers/contact_problem.hpp"
+#include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 #include "solvers/vector_values.hpp"
 
@@ -104,5 +105,17 @@ class ScopedOption {
  private:
   const char* name_;
 };
+
+// The solver of the dense-packing scenes (packing, wear), as `delassus run` configures it:
+// NSGS to 1e-8 with at most 20 000 sweeps, then prox where NSGS stalls.
+inline ContactSolver dense_packing_solver() {
+  ContactSolver solver;
+  solver.set_type("nsgs");
+  solver.set_tolerance(1e-8);
+  solver.set_max_iterations(20000);
+  solver.set_fallback_type("prox");
+  solver.set_from_options();
+  return solver;
+}
 
 }  // namespace delassus::testing

@@ -4,7 +4,10 @@
 
 #include "laws/cohesive_zone_law.hpp"
 #include "problem_builders.hpp"
+#include "solvers/contact_lcp.hpp"
 #include "solvers/contact_solver.hpp"
+
+#include "law_checks.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -21,6 +24,8 @@ using Eigen::Matrix2d;
 using Eigen::Vector2d;
 using RowMajor2d = Eigen::Matrix<double, 2, 2, Eigen::RowMajor>;
 
+using delassus::testing::relative_residual;
+
 namespace {
 
 CohesiveZoneParameters unit_parameters(double friction = 0.0) {
@@ -32,16 +37,6 @@ CohesiveZoneParameters unit_parameters(double friction = 0.0) {
   p.friction = friction;
   p.breaking_adhesion = 1e-4;
   return p;
-}
-
-// Relative natural-map residual of (r, u = W r + q) for the law.
-double relative_residual(const InteractionLaw& law, const Matrix2d& w, const Vector2d& q,
-                         const Vector2d& r, double mu) {
-  const Vector2d u = w * r + q;
-  Vector2d f;
-  law.natural_map_residual(r.data(), u.data(), mu, f.data());
-  const double scale = std::max({q.norm(), r.norm(), u.norm(), 1.0});
-  return f.norm() / scale;
 }
 
 // dφ = A dr + B du against central differences; false when (r, u) is near a kink (forward and
@@ -129,7 +124,7 @@ TEST_CASE("cohesive zone parameters are validated by name", "[czm]") {
   CHECK_NOTHROW(law.check_friction_coefficient(0.3));
   CHECK_THROWS_WITH(law.check_friction_coefficient(0.5), Catch::Contains("friction = 0.3"));
   CHECK_THROWS_AS(law.check_friction_coefficient(-1.0), std::invalid_argument);
-  CHECK_FALSE(law.lcp_form(0.3).has_value());
+  CHECK(law.lcp_form(0.3).has_value());  // exact: tests/test_cohesive_zone_lcp.cpp
 }
 
 TEST_CASE("cohesive zone local solve is exact on every branch", "[czm]") {
@@ -484,19 +479,21 @@ StrategyRun solve_with(const std::string& type, const ContactProblem& problem) {
   return {std::move(summary), testing::values_of(impulse)};
 }
 
-// Six 2D contacts on a random coupled SPD W: Signorini–Coulomb, bonds in several states (β = 1,
-// β = 0.6 with friction, β = 0), so tension, compression and sliding all occur.
-ContactProblem czm_problem(unsigned seed) {
+// Six (or the first `contacts` of them) 2D contacts on a random coupled SPD W:
+// Signorini–Coulomb, bonds in several states (β = 1, β = 0.6 with friction, β = 0), so tension,
+// compression and sliding all occur.
+ContactProblem czm_problem(unsigned seed, int contacts = 6) {
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const int contacts = 6, m = 2 * contacts;
+  const int m = 2 * contacts;
   Eigen::MatrixXd factor(m, m);
   for (int i = 0; i < m; ++i)
     for (int j = 0; j < m; ++j) factor(i, j) = uniform(generator);
   const Eigen::MatrixXd w = factor * factor.transpose() / m + 0.5 * Eigen::MatrixXd::Identity(m, m);
   Eigen::VectorXd q(m);
   for (int i = 0; i < m; ++i) q(i) = uniform(generator);
-  const std::vector<double> friction = {0.3, 0.0, 0.2, 0.0, 0.2, 0.3};
+  std::vector<double> friction = {0.3, 0.0, 0.2, 0.0, 0.2, 0.3};
+  friction.resize(contacts);
   ContactProblem problem = testing::dense_problem(2, w, q, friction);
   LawTable laws = {ContactProblem::signorini_coulomb(2)};
   std::vector<int> index = {0};
@@ -512,7 +509,7 @@ ContactProblem czm_problem(unsigned seed) {
 
 }  // namespace
 
-TEST_CASE("strategies on a small problem with cohesive zone laws", "[czm]") {
+TEST_CASE("strategies on a small problem with cohesive zone laws", "[czm][czm_lcp]") {
   bool tensile = false;
   for (const unsigned seed : {1u, 2u, 3u}) {
     const ContactProblem problem = czm_problem(seed);
@@ -536,13 +533,52 @@ TEST_CASE("strategies on a small problem with cohesive zone laws", "[czm]") {
       CHECK(run.summary.converged());
       CHECK((run.r - nsgs.r).norm() <= 1e-7 * std::max(1.0, nsgs.r.norm()));
     }
-    // The CZM has no LCP or box form: the LCP-based strategies refuse, naming the law.
-    for (const std::string type : {"lemke", "enum", "vi", "tao"}) {
-      INFO(type);
-      ContactSolver solver;
-      solver.set_type(type);
-      OwnedVec impulse = create_impulse_vector(problem);
-      CHECK_THROWS_WITH(solver.solve(problem, impulse), Catch::Contains("cohesive_zone_2d"));
+    // Through the CZM's exact LCP form (laws/cohesive_zone_law.hpp): Lemke, SNES VI and Tao
+    // (ssils) on the 26-unknown LCP of the six contacts. VI with vinewtonssls: the default
+    // vinewtonrsls (scaled) stops on seed 1 with DIVERGED_LINE_SEARCH after one iteration at
+    // framework error 1.07 (friction makes M non-monotone; unscaled, or with a basic line search,
+    // it converges).
+    {
+      const testing::ScopedOption vi_form("-cs_vi_form", "lcp");
+      const testing::ScopedOption vi_type("-cs_vi_snes_type", "vinewtonssls");
+      const testing::ScopedOption tao_form("-cs_tao_form", "lcp");
+      REQUIRE(contact_problem_as_lcp(problem).lcp.size() == 26);
+      for (const std::string type : {"lemke", "vi", "tao"}) {
+        const StrategyRun run = solve_with(type, problem);
+        INFO(type << ": " << run.summary.brief_report() << ": " << run.summary.message);
+        CHECK(run.summary.converged());
+        CHECK(run.summary.error <= 1e-10);
+        CHECK((run.r - nsgs.r).norm() <= 1e-7 * std::max(1.0, nsgs.r.norm()));
+      }
+    }
+    // Enumeration on the first four contacts (3 + 4 + 6 + 1 = 14 unknowns, 2^14 bases).
+    {
+      const ContactProblem small = czm_problem(seed, 4);
+      REQUIRE(contact_problem_as_lcp(small).lcp.size() == 14);
+      const StrategyRun reference = solve_with("nsgs", small);
+      REQUIRE(reference.summary.converged());
+      for (const std::string type : {"enum", "lemke"}) {
+        const StrategyRun run = solve_with(type, small);
+        INFO(type << " on 4 contacts: " << run.summary.brief_report() << ": "
+                  << run.summary.message);
+        CHECK(run.summary.converged());
+        CHECK(run.summary.error <= 1e-10);
+        CHECK((run.r - reference.r).norm() <= 1e-7 * std::max(1.0, reference.r.norm()));
+      }
+    }
+    // The (r_n, s) box form is Signorini–Coulomb's only: refused, pointing to the lcp form.
+    {
+      const testing::ScopedOption vi_form("-cs_vi_form", "box");
+      const testing::ScopedOption tao_form("-cs_tao_form", "box");
+      for (const std::string type : {"vi", "tao"}) {
+        INFO(type);
+        ContactSolver solver;
+        solver.set_type(type);
+        solver.set_from_options();
+        OwnedVec impulse = create_impulse_vector(problem);
+        CHECK_THROWS_WITH(solver.solve(problem, impulse),
+                          Catch::Contains("cohesive_zone_2d") && Catch::Contains("form lcp"));
+      }
     }
   }
   CHECK(tensile);  // some bond is in tension: the problems exercise the spring

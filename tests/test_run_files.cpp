@@ -6,6 +6,7 @@
 
 #include "cli_runner.hpp"
 #include "hdf5_dataset.hpp"
+#include "problem_builders.hpp"
 #include "problems/validation/validation_scenes.hpp"
 #include "scratch_directory.hpp"
 #include "solvers/contact_solver.hpp"
@@ -138,12 +139,7 @@ TEST_CASE(
   parameters.discs = 100;
   parameters.width = 10.0;
   parameters.stepping.steps = 300;
-  ContactSolver solver;
-  solver.set_type("nsgs");
-  solver.set_tolerance(1e-8);
-  solver.set_max_iterations(20000);
-  solver.set_fallback_type("prox");
-  solver.set_from_options();
+  ContactSolver solver = delassus::testing::dense_packing_solver();
   const PackingSceneResult r = run_packing_scene(parameters, solver);
   std::printf(
       "packing %d discs %d contacts: F %.9g, platen %.9g, floor %.9g, -sigma_yy L t %.9g N, "

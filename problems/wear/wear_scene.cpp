@@ -1,0 +1,251 @@
+// The wear case (problems/wear/wear_scene.hpp).
+
+#include "problems/wear/wear_scene.hpp"
+
+#include "problems/disc_packing.hpp"
+#include "problems/validation/scene_support.hpp"
+#include "solvers/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+namespace delassus {
+
+namespace {
+
+void check(const WearParameters& p) {
+  const auto positive = [](double value) { return value > 0.0 && std::isfinite(value); };
+  const auto non_negative = [](double value) { return value >= 0.0 && std::isfinite(value); };
+  scene::check_stepping(p.stepping);
+  scene::require(positive(p.length), "-wear_length", p.length, "positive and finite (µm)");
+  scene::require(positive(p.height), "-wear_height", p.height, "positive and finite (µm)");
+  scene::require(positive(p.mean_radius) && p.mean_radius < 0.1 * p.height, "-wear_radius",
+                 p.mean_radius, "positive and below H/10");
+  scene::require(p.polydispersity >= 0.0 && p.polydispersity < 1.0, "-wear_polydispersity",
+                 p.polydispersity, "in [0, 1)");
+  scene::require(positive(p.density), "-wear_density", p.density, "positive (ng/µm^3)");
+  scene::require(positive(p.depth), "-wear_depth", p.depth, "positive (µm)");
+  scene::require(p.geometry >= 0 && p.geometry <= 3, "-wear_geometry", p.geometry,
+                 "0 (homogeneous), 1 (mixed), 2 (short) or 3 (long)");
+  scene::require(p.inclusion_fraction >= 0.0 && p.inclusion_fraction < 0.5,
+                 "-wear_inclusion_fraction", p.inclusion_fraction, "in [0, 0.5)");
+  scene::require(positive(p.inclusion_width) && p.inclusion_width < p.length,
+                 "-wear_inclusion_width", p.inclusion_width, "positive and below L");
+  scene::require(positive(p.force), "-wear_force", p.force, "positive (µN)");
+  scene::require(positive(p.speed), "-wear_speed", p.speed, "positive (m/s)");
+  for (const auto& [value, name] :
+       {std::pair{p.matrix_stiffness, "-wear_matrix_stiffness"},
+        std::pair{p.inclusion_stiffness, "-wear_inclusion_stiffness"},
+        std::pair{p.interface_stiffness, "-wear_interface_stiffness"},
+        std::pair{p.upper_stiffness, "-wear_upper_stiffness"}, std::pair{p.energy, "-wear_energy"}})
+    scene::require(positive(value), name, value, "positive and finite");
+  scene::require(p.cutoff >= 0.0 && p.cutoff < 1.0, "-wear_cutoff", p.cutoff, "in [0, 1)");
+  scene::require(non_negative(p.cohesion), "-wear_cohesion", p.cohesion, ">= 0 (µN)");
+  scene::require(non_negative(p.lower_cohesion), "-wear_lower_cohesion", p.lower_cohesion,
+                 ">= 0 (µN)");
+  scene::require(non_negative(p.cohesion_distance), "-wear_cohesion_distance", p.cohesion_distance,
+                 ">= 0 (µm)");
+  scene::require(non_negative(p.bonding_distance), "-wear_bonding_distance", p.bonding_distance,
+                 ">= 0 (µm)");
+  scene::require(p.seed >= 0, "-wear_seed", p.seed, ">= 0");
+}
+
+// Inclusion bands (x from, x to, length from y = 0) for a geometry.
+struct Band {
+  double x0, x1, length;
+};
+
+std::vector<Band> inclusion_bands(const WearParameters& p) {
+  if (p.geometry == 0 || p.inclusion_fraction == 0.0) return {};
+  const double long_band = 0.75 * p.height, short_band = 0.375 * p.height;
+  const auto length_of = [&](int k) {
+    if (p.geometry == 2) return short_band;
+    if (p.geometry == 3) return long_band;
+    return k % 2 == 0 ? long_band : short_band;
+  };
+  // As many bands as give the area fraction, at least one.
+  double area = 0.0;
+  int count = 0;
+  while (area < p.inclusion_fraction * p.length * p.height)
+    area += p.inclusion_width * length_of(count++);
+  std::vector<Band> bands;
+  const double pitch = p.length / count;
+  for (int k = 0; k < count; ++k) {
+    const double centre = (k + 0.5) * pitch;
+    bands.push_back(
+        {centre - 0.5 * p.inclusion_width, centre + 0.5 * p.inclusion_width, length_of(k)});
+  }
+  return bands;
+}
+
+// A row of n touching discs of radius r centred at height y across the period: a rough wall.
+void add_rough_row(BodyState& state, double period, double radius_hint, double y, double density,
+                   double depth, int phase) {
+  const int n = std::max(3, static_cast<int>(std::lround(period / (2.0 * radius_hint))));
+  const double r = period / (2.0 * n);
+  std::vector<Disc> parts(n, make_disc(r, density, depth));
+  std::vector<Eigen::Vector2d> centres;
+  for (int i = 0; i < n; ++i) centres.emplace_back((2 * i + 1) * r, y);
+  const std::size_t first = state.contactors.size();
+  state.add_clump(parts, centres);
+  for (std::size_t c = first; c < state.contactors.size(); ++c) state.contactors[c].phase = phase;
+}
+
+CohesiveZoneParameters bond_with(double stiffness, const WearParameters& p) {
+  CohesiveZoneParameters bond;
+  bond.normal_stiffness = bond.tangential_stiffness = stiffness;
+  bond.decohesion_energy = p.energy;
+  bond.breaking_adhesion = p.cutoff;
+  return bond;
+}
+
+}  // namespace
+
+WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
+                          const SceneObserver& observer) {
+  check(p);
+  // The sample: enough discs for a dense bed somewhat higher than H, cut at H.
+  DiscPackingParameters deposition;
+  deposition.mean_radius = p.mean_radius;
+  deposition.polydispersity = p.polydispersity;
+  deposition.density = p.density;
+  deposition.depth = p.depth;
+  deposition.box_width = p.length / (2.0 * p.mean_radius);
+  deposition.periodic = true;
+  deposition.seed = static_cast<std::uint64_t>(p.seed);
+  const double mean_area = std::numbers::pi * p.mean_radius * p.mean_radius *
+                           (1.0 + p.polydispersity * p.polydispersity / 3.0);
+  deposition.discs = static_cast<int>(std::ceil(0.85 * p.length * p.height / mean_area));
+  DiscPacking packing;
+  try {
+    packing = generate_disc_packing(deposition);
+  } catch (const Error& error) {
+    throw Error(std::string("-scene wear (options -wear_length, -wear_height, -wear_radius): ") +
+                error.what());
+  }
+  const double period = *packing.period;
+  const std::vector<Band> bands = inclusion_bands(p);
+
+  BodyState state;
+  WearResult result;
+  double top = 0.0;
+  for (std::size_t k = 0; k < packing.discs.size(); ++k) {
+    const Eigen::Vector2d& centre = packing.centres[k];
+    if (centre.y() > p.height) continue;
+    state.add_disc(packing.discs[k], centre);
+    top = std::max(top, centre.y() + packing.discs[k].radius);
+    for (const Band& band : bands)
+      if (centre.x() >= band.x0 && centre.x() <= band.x1 && centre.y() <= band.length) {
+        state.contactors.back().phase = kInclusionPhase;
+        ++result.inclusion_discs;
+      }
+  }
+  result.discs = state.bodies();
+  // Lower body: its discs' tops at the floor y = 0; upper body: resting on the highest disc.
+  const int lower = state.bodies();
+  add_rough_row(state, period, p.mean_radius, -p.mean_radius, p.density, p.depth, kLowerPhase);
+  state.kinds[lower] = {DofKind::imposed_velocity, DofKind::blocked, DofKind::blocked};
+  state.imposed[lower] = DiscVector(p.speed, 0.0, 0.0);
+  const int upper = state.bodies();
+  add_rough_row(state, period, p.mean_radius, top + p.mean_radius, p.density, p.depth, kUpperPhase);
+  state.kinds[upper] = {DofKind::blocked, DofKind::imposed_force, DofKind::blocked};
+  state.imposed[upper] = DiscVector(0.0, -p.force, 0.0);
+
+  auto table = std::make_shared<InteractionTable>(4, p.depth);
+  const std::optional<CohesiveContactParameters> debris =
+      p.cohesion > 0.0
+          ? std::optional(CohesiveContactParameters{p.cohesion, p.cohesion_distance, 0.0})
+          : std::nullopt;
+  try {
+    table->set(kMatrixPhase, kMatrixPhase, {0.0, bond_with(p.matrix_stiffness, p), debris});
+    table->set(kMatrixPhase, kInclusionPhase, {0.0, bond_with(p.interface_stiffness, p), debris});
+    table->set(kInclusionPhase, kInclusionPhase,
+               {0.0, bond_with(p.inclusion_stiffness, p), debris});
+    for (const int phase : {kMatrixPhase, kInclusionPhase}) {
+      table->set(phase, kUpperPhase, {0.0, bond_with(p.upper_stiffness, p), debris});
+      const std::optional<CohesiveContactParameters> lower_law =
+          p.lower_cohesion > 0.0
+              ? std::optional(CohesiveContactParameters{p.lower_cohesion, p.cohesion_distance, 0.0})
+              : std::nullopt;
+      table->set(phase, kLowerPhase, {0.0, std::nullopt, lower_law});
+    }
+  } catch (const Error& error) {
+    throw Error(std::string("-scene wear (the -wear_*_stiffness, -wear_energy, -wear_cutoff and "
+                            "cohesion options): ") +
+                error.what());
+  }
+
+  MoreauJeanOptions options = scene::stepper_options(p.stepping, 0.1 * p.mean_radius, 0.0);
+  options.period = period;
+  options.interactions = table;
+  MoreauJeanStepper stepper(std::move(state), {}, options);
+  result.bonds = stepper.create_bonds(p.bonding_distance);
+  observer.start(stepper);
+
+  // Initial bonds of each sample disc (n_i⁰ of eq. 7), by contactor = body index of the discs.
+  // And n⁰ per pair of sample phases (0 matrix–matrix, 1 matrix–inclusion, 2 inclusion–
+  // inclusion: the sum of the two phases). Broken bonds that leave the contact set still count.
+  const BodyState& initial = stepper.state();
+  const auto sample_pair = [&](const ContactKey& key) {
+    const int phase_a = initial.contactors[key.a].phase, phase_b = initial.contactors[key.b].phase;
+    return phase_a <= kInclusionPhase && phase_b <= kInclusionPhase ? phase_a + phase_b : -1;
+  };
+  std::vector<int> initial_bonds(result.discs, 0);
+  int bonds_pair[3] = {0, 0, 0};
+  for (const PersistentContact& contact : stepper.contact_set().contacts())
+    if (contact.bond.bonded_at_start) {
+      if (contact.key.a < result.discs) ++initial_bonds[contact.key.a];
+      if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
+      if (sample_pair(contact.key) >= 0) ++bonds_pair[sample_pair(contact.key)];
+    }
+  const double h = p.stepping.time_step;
+  std::vector<double> adhesion_sum(result.discs);
+  for (int step = 0; step < p.stepping.steps; ++step) {
+    const StepRecord record = stepper.step(solver);
+    accumulate(result.totals, record);
+    WearMeasures m;
+    m.time = record.time;
+    double beta = 0.0, beta_pair[3] = {0, 0, 0};
+    std::fill(adhesion_sum.begin(), adhesion_sum.end(), 0.0);
+    Eigen::Vector2d lower_force = Eigen::Vector2d::Zero();
+    const auto contacts = stepper.contact_set().contacts();
+    const BodyState& now = stepper.state();
+    for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+      const PersistentContact& contact = contacts[alpha];
+      const ContactKey& key = contact.key;
+      if (contact.bond.bonded_at_start) {
+        beta += contact.bond.adhesion;
+        if (sample_pair(key) >= 0) beta_pair[sample_pair(key)] += contact.bond.adhesion;
+        if (key.a < result.discs) adhesion_sum[key.a] += contact.bond.adhesion;
+        if (key.b < result.discs) adhesion_sum[key.b] += contact.bond.adhesion;
+      }
+      // The force of the lower body on the sample: the friction surface (eq. 9).
+      if (now.contactors[key.a].body == lower || now.contactors[key.b].body == lower) {
+        const ContactKinematics& frame = stepper.kinematics()[alpha];
+        Eigen::Vector2d force =
+            (contact.impulse.x() * frame.normal + contact.impulse.y() * frame.tangent) / h;
+        if (now.contactors[key.a].body == lower) force = -force;  // the force on the sample
+        lower_force += force;
+      }
+    }
+    m.damage = result.bonds > 0 ? 1.0 - beta / result.bonds : 0.0;
+    double* measures[3] = {&m.damage_matrix, &m.damage_interface, &m.damage_inclusion};
+    for (int pair = 0; pair < 3; ++pair)
+      *measures[pair] = bonds_pair[pair] > 0 ? 1.0 - beta_pair[pair] / bonds_pair[pair] : 0.0;
+    m.friction = lower_force.y() != 0.0 ? std::abs(lower_force.x() / lower_force.y()) : 0.0;
+    for (int k = 0; k < result.discs; ++k)
+      if (initial_bonds[k] > 0 && adhesion_sum[k] == 0.0) ++m.third_body;
+    m.upper_height = now.positions[upper].y();
+    result.series.push_back(m);
+    result.contacts = record.contacts;
+    observer.step(stepper, record);
+  }
+  for (int k = 0; k < result.discs; ++k)
+    result.particle_adhesion.push_back(initial_bonds[k] > 0 ? adhesion_sum[k] / initial_bonds[k]
+                                                            : 1.0);
+  return result;
+}
+
+}  // namespace delassus

@@ -1,0 +1,92 @@
+#pragma once
+// The wear case (Champagne, Renouf & Berthier 2014; issue 6): a biphasic sample — a matrix with
+// vertical inclusions — between two rigid first bodies, sheared under a normal load.
+//
+//   upper first body   a clump of discs along the top, bonded to the sample by the cohesive
+//                      zone law, loaded by F downwards, only its y free;
+//   sample             a periodic (in x) dense packing of polydisperse discs, every touching
+//                      pair bonded at t = 0 (matrix–matrix, matrix–inclusion, inclusion–
+//                      inclusion parameters); a broken bond leaves a third-body contact with the
+//                      debris cohesion (cohesive contact law, γ, d_w);
+//   lower first body   a rough wall (a clump of touching discs) driven at V along x, y and
+//                      rotation blocked, touching the sample through the cohesive contact law.
+//
+// Units. The scene runs in µm, µs and ng (1e-12 kg): velocities are m/s, forces µN, stresses
+// MPa, stiffnesses MPa/µm, energies per area J/m², impulses 1e-12 N·s. At the paper's scale
+// (R̄ = 0.375 µm, h = 1e-10 s) masses and impulses are then of order one, like velocities, so
+// the common error weighs them alike (in SI, impulses of 1e-12 against velocities of 1 would
+// make r = 0 look converged: docs/wear-laws.md, "Units"). Options are read in these units.
+//
+// Geometry. The sample is deposited (problems/disc_packing.hpp, periodic drop-and-roll) with
+// radii uniform in R̄ (1 ± p), to the height H, discs whose centre lies above H dropped. Phases:
+// inclusions are vertical bands of width `inclusion_width` starting at the friction surface
+// (y = 0), of length l, placed evenly along x; geometry 1 alternates long (l = 3H/4) and short
+// (l = 3H/8) bands, geometry 2 has short bands only (l < H/2), geometry 3 long ones (l > H/2);
+// the number of bands gives an inclusion area fraction of `inclusion_fraction` of L H.
+// Geometry 0 is homogeneous (no inclusion).
+
+#include "assembly/moreau_jean.hpp"
+#include "problems/validation/validation_scenes.hpp"
+#include "solvers/contact_solver.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace delassus {
+
+inline constexpr int kMatrixPhase = 0;
+inline constexpr int kInclusionPhase = 1;
+inline constexpr int kUpperPhase = 2;
+inline constexpr int kLowerPhase = 3;
+
+struct WearParameters {
+  SceneStepping stepping{400, 1e-4, 0.5};  // h = 1e-4 µs = 1e-10 s, the paper's
+  double length = 20.0;                    // -wear_length: L, µm (paper: 100)
+  double height = 10.0;                    // -wear_height: H, µm (paper: 50)
+  double mean_radius = 0.375;              // -wear_radius: R̄, µm
+  double polydispersity = 0.2;             // -wear_polydispersity: p
+  double density = 2.5e-3;                 // -wear_density: ng/µm³ (2500 kg/m³)
+  double depth = 1000.0;                   // -wear_depth: t, µm (1 mm)
+  int geometry = 1;                        // -wear_geometry: 0 homogeneous, 1, 2, 3
+  double inclusion_fraction = 0.1;         // -wear_inclusion_fraction
+  double inclusion_width = 1.5;            // -wear_inclusion_width: µm (4 R̄)
+  double force = 2e5;                      // -wear_force: F on the upper body, µN (10 MPa · L t)
+  double speed = 1.0;                      // -wear_speed: V of the lower body, µm/µs = m/s
+  double matrix_stiffness = 1e5;           // -wear_matrix_stiffness: C of matrix–matrix, MPa/µm
+  double inclusion_stiffness = 1e7;        // -wear_inclusion_stiffness: inclusion–inclusion
+  double interface_stiffness = 1e5;        // -wear_interface_stiffness: matrix–inclusion
+  double upper_stiffness = 1e7;            // -wear_upper_stiffness: sample–upper body
+  double energy = 1e-2;                    // -wear_energy: w, J/m²
+  double cutoff = 1e-3;                    // -wear_cutoff: β below it breaks
+  double cohesion = 0.0;                   // -wear_cohesion: γ between debris, µN
+  double lower_cohesion = 0.0;             // -wear_lower_cohesion: γ sample–lower body, µN
+  double cohesion_distance = 0.05;         // -wear_cohesion_distance: d_w, µm
+  double bonding_distance = 0.02;          // -wear_bonding_distance: bond pairs closer, µm
+  int seed = 1;                            // -wear_seed
+};
+
+// The measures of one step (paper §2.4).
+struct WearMeasures {
+  double time = 0.0;    // µs
+  double damage = 0.0;  // 1 − β, β = Σ β_α / n⁰ over the bonds created at t = 0 (eq. 8)
+  double damage_matrix = 0.0, damage_interface = 0.0, damage_inclusion = 0.0;  // per pair
+  double friction = 0.0;      // μ = |Σ R_x| / |Σ R_y| on the lower body (eq. 9)
+  int third_body = 0;         // sample discs with all their initial bonds broken (β_i = 0)
+  double upper_height = 0.0;  // of the upper body's centre, µm
+};
+
+struct WearResult {
+  int discs = 0, inclusion_discs = 0, bonds = 0, contacts = 0;
+  std::vector<WearMeasures> series;  // one per step
+  // β_i of each sample disc at the end (eq. 7: Σ β_α / n_i⁰ over its initial bonds; 1 for a
+  // disc that had none), in the order of the discs (contactors 0 .. discs − 1).
+  std::vector<double> particle_adhesion;
+  RunTotals totals;
+};
+
+// Builds the scene, bonds it, runs it. Throws Error naming the option of a parameter out of
+// range, or the step whose solve failed.
+WearResult run_wear_scene(const WearParameters& parameters, ContactSolver& solver,
+                          const SceneObserver& observer = {});
+
+}  // namespace delassus

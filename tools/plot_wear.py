@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""Figures of a wear run (`delassus run -scene wear -output RUN.h5`): the global damage and the
+damage per pair of phases against time, the friction coefficient mu(t) at the friction surface and
+the third-body count, and the final sample coloured by the particles' adhesion beta_i (the
+paper's Fig. 10). Writes PREFIX-damage.png and PREFIX-particles.png.
+
+    tools/plot_wear.py RUN.h5 PREFIX
+"""
+
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def main():
+    path, prefix = sys.argv[1], sys.argv[2]
+    with h5py.File(path) as f:
+        scene = {key: f["scene"][key][:] for key in f["scene"]}
+        last = sorted(f["snapshots"])[-1]
+        snapshot = {key: f["snapshots"][last][key][:] for key in f["snapshots"][last]}
+        command = f["run"].attrs["command"]
+        command = command.decode() if isinstance(command, bytes) else str(command)
+    time = scene["time"]
+
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    top.plot(time, scene["damage"], "k-", lw=2, label="global 1 − β (eq. 8)")
+    top.plot(time, scene["damage_matrix"], label="matrix–matrix")
+    top.plot(time, scene["damage_interface"], label="matrix–inclusion")
+    top.plot(time, scene["damage_inclusion"], label="inclusion–inclusion")
+    top.set_ylabel("damage 1 − β")
+    top.legend(loc="upper left")
+    twin = top.twinx()
+    twin.plot(time, scene["third_body"], "C7:", label="third-body discs")
+    twin.set_ylabel("third-body discs", color="C7")
+    bottom.plot(time, scene["friction"], "C3-", lw=1)
+    bottom.set_ylabel("friction μ = |R_x| / |R_y| (eq. 9)")
+    bottom.set_xlabel("time (µs)")
+    figure.suptitle("wear run: " + command[:110], fontsize=8)
+    figure.tight_layout()
+    figure.savefig(prefix + "-damage.png", dpi=110)
+
+    centres = snapshot["contactor_centres"]
+    radii = snapshot["contactor_radii"]
+    phases = snapshot["contactor_phases"]
+    adhesion = scene["particle_adhesion"]
+    sample = np.flatnonzero(phases <= 1)
+    figure, axis = plt.subplots(figsize=(10, 5.5))
+    discs = [Circle(centres[c], radii[c]) for c in sample]
+    collection = PatchCollection(discs, cmap="viridis", edgecolor="none")
+    collection.set_array(adhesion[sample] if len(adhesion) == len(sample) else np.ones(len(sample)))
+    collection.set_clim(0.0, 1.0)
+    axis.add_collection(collection)
+    inclusions = [Circle(centres[c], 0.35 * radii[c]) for c in np.flatnonzero(phases == 1)]
+    axis.add_collection(PatchCollection(inclusions, facecolor="white", edgecolor="none", alpha=0.6))
+    bodies = [Circle(centres[c], radii[c]) for c in np.flatnonzero(phases >= 2)]
+    axis.add_collection(PatchCollection(bodies, facecolor="0.6", edgecolor="none"))
+    axis.set_aspect("equal")
+    axis.autoscale_view()
+    axis.set_xlabel("x (µm)")
+    axis.set_ylabel("y (µm)")
+    axis.set_title(f"adhesion β_i of each particle at t = {time[-1]:.4g} µs "
+                   "(white dots: inclusions; grey: first bodies)", fontsize=9)
+    figure.colorbar(collection, ax=axis, label="β_i (eq. 7)")
+    figure.tight_layout()
+    figure.savefig(prefix + "-particles.png", dpi=110)
+    print(f"wrote {prefix}-damage.png and {prefix}-particles.png")
+
+
+if __name__ == "__main__":
+    main()
