@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -184,5 +185,41 @@ TEST_CASE("problems dumped from a packing reload scoring the run's error and re-
     INFO(resolve.output);
     CHECK(resolve.status == 0);
     CHECK(field(resolve.output, "error") <= 1e-10);
+  }
+}
+
+TEST_CASE("two runs with the same options write identical datasets", "[run_files][determinism]") {
+  // Everything but the wall-clock columns (seconds_*) must be bit-identical: positions,
+  // velocities, contact counts, iterations, errors, the wear measures.
+  const auto directory = scratch_directory("determinism");
+  std::vector<std::string> files;
+  for (const char* name : {"a.h5", "b.h5"}) {
+    files.push_back((directory / name).string());
+    const CommandResult run = run_cli(
+        "run -scene wear -steps 15 -wear_figures 0 -output_every 5 "
+        "-output " +
+        files.back());
+    INFO(run.output);
+    REQUIRE(run.status == 0);
+  }
+  const std::vector<std::string> datasets = {"/steps/step",
+                                             "/steps/contacts",
+                                             "/steps/iterations",
+                                             "/steps/error",
+                                             "/scene/damage",
+                                             "/scene/friction",
+                                             "/scene/particle_adhesion",
+                                             "/snapshots/000005/positions",
+                                             "/snapshots/000015/positions",
+                                             "/snapshots/000015/velocities",
+                                             "/snapshots/000015/angles"};
+  for (const std::string& name : datasets) {
+    INFO(name);
+    const std::vector<double> first = read_series(files[0], name);
+    const std::vector<double> second = read_series(files[1], name);
+    REQUIRE(first.size() == second.size());
+    CHECK(first.size() > 0);
+    // Bitwise: compare the representations, so that even -0.0 vs 0.0 or NaN would show.
+    CHECK(std::memcmp(first.data(), second.data(), first.size() * sizeof(double)) == 0);
   }
 }
