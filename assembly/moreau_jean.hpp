@@ -7,8 +7,11 @@
 //             v_free = v + h M⁻¹ F_ext (driven dofs at their velocity, blocked ones at 0);
 //             W = H M⁻¹ Hᵀ through DelassusAssembly (pattern rebuilt only when the contact set
 //             changed, values refilled in place otherwise); q = H v_free + max(g*, 0)/h e_n;
-//   solve     u = W r + q with Signorini–Coulomb per contact, by the ContactSolver given,
-//             warm-started from each persistent contact's previous r;
+//   solve     u = W r + q with a law per contact — Signorini–Coulomb, or with an
+//             InteractionTable (options.interactions) the cohesive zone law of a bond or the
+//             cohesive contact law of the pair's phases — by the ContactSolver given,
+//             warm-started from each persistent contact's previous r; then β and δ of the bonds
+//             from u (laws/cohesive_zone_law.hpp, updated_adhesion);
 //   update    v⁺ = v_free + M⁻¹ Hᵀ r, q⁺ = q + h (θ v⁺ + (1 − θ) v), r stored per contact.
 // A solve whose common error does not confirm convergence stops the run: step() throws Error
 // naming the step, the reason and the error — a run never goes on from an unusable impulse.
