@@ -18,6 +18,33 @@ find_package(MPI REQUIRED COMPONENTS C)
 pkg_check_modules(HDF5_OPENMPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# ---- Reliability options (docs/reliability.md) ---------------------------------------------
+# DELASSUS_SANITIZE: AddressSanitizer and UndefinedBehaviorSanitizer on every target, compile
+# and link; any undefined behaviour aborts (no recovery), so ctest fails on it.
+# DELASSUS_FUZZ: the libFuzzer targets of tests/fuzz (clang only; they carry ASan and UBSan).
+option(DELASSUS_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(DELASSUS_FUZZ "Build the libFuzzer targets of tests/fuzz (requires clang)" OFF)
+if(DELASSUS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                   -fno-sanitize-recover=undefined)
+endif()
+if(DELASSUS_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "DELASSUS_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+endif()
+if(DELASSUS_FUZZ)
+  # Coverage instrumentation for every target, so libFuzzer sees the readers' branches; the
+  # fuzzer targets themselves (tests/fuzz, linked to the libraries declared below, which CMake
+  # resolves when it generates) add -fsanitize=fuzzer for libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_subdirectory(tests/fuzz)
+endif()
+# ---- end of the reliability options ----------------------------------------------------------
+
 add_library(delassus_warnings INTERFACE)
 target_compile_options(delassus_warnings INTERFACE -Wall -Wextra)
 

@@ -294,7 +294,47 @@ class FclibReader {
       fail(name + " has " + str(length) + " entries; it must have " + requirement);
     if (length < count)
       fail(name + " has " + str(length) + " entries; it needs at least " + requirement);
+    check_stored(dataset, name, count);
     return dataset;
+  }
+
+  // Refuses a dataset whose first `count` entries the file does not hold. HDF5 lets a dataset
+  // declare any extent and reads unwritten parts as the fill value, so a 2 kB file can declare
+  // 10⁹ entries of q: reading them would allocate gigabytes on the word of one field. Only the
+  // layouts that keep the data inside this file are read (not external files, not virtual
+  // datasets, which point elsewhere), and the bytes the entries need must be either stored
+  // for the dataset (H5Dget_storage_size, times deflate's bound of 1032:1 from zlib's
+  // technical details when the dataset is filtered) or at most the file's size; checked
+  // before anything is allocated for them.
+  void check_stored(const Hdf5Handle& dataset, const std::string& name, std::int64_t count) const {
+    if (count == 0) return;
+    const Hdf5Handle type = hdf5_datatype_handle(H5Dget_type(dataset.get()));
+    const std::size_t element_bytes = type ? H5Tget_size(type.get()) : 0;
+    const Hdf5Handle creation(H5Dget_create_plist(dataset.get()), H5Pclose);
+    if (element_bytes == 0 || !creation) fail("cannot read the storage of " + name);
+    const H5D_layout_t layout = H5Pget_layout(creation.get());
+    if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED)
+      fail(name +
+           " is not stored in this file (a virtual dataset); only data the file holds "
+           "is read");
+    if (H5Pget_external_count(creation.get()) != 0)
+      fail(name + " is stored in external files; only data the file holds is read");
+    const double compression = H5Pget_nfilters(creation.get()) > 0 ? 1032.0 : 1.0;
+    const double needed = static_cast<double>(count) * static_cast<double>(element_bytes);
+    const hsize_t stored = H5Dget_storage_size(dataset.get());
+    hsize_t file_bytes = 0;
+    if (H5Fget_filesize(file_.get(), &file_bytes) < 0) file_bytes = 0;
+    // Siconos leaves /solution and /guesses declared but unwritten (storage 0, read as zeros):
+    // a dataset no larger than the whole file is accepted even when its storage is not there.
+    if (needed <= static_cast<double>(stored) * compression ||
+        needed <= static_cast<double>(file_bytes))
+      return;
+    char needed_text[32];
+    std::snprintf(needed_text, sizeof needed_text, "%.0f", needed);
+    fail(name + " declares " + str(count) + " entries of " + std::to_string(element_bytes) +
+         " bytes (" + needed_text + " bytes) but the file stores " + std::to_string(stored) +
+         " bytes of it, in a file of " + std::to_string(file_bytes) +
+         " bytes; refused before allocating");
   }
 
   // Reads entries [0, count) of `dataset`, converted to `memory_type`.

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -117,10 +118,14 @@ LcpProblem read_lcp_file(const std::string& path) {
   if (n <= 0) tokens.fail("the size n = " + std::to_string(n) + " must be >= 1");
   // n² + n numbers of at least one character and one separator each: a larger n than the
   // file can hold is refused before n² of anything is allocated.
+  // Counted in double: n comes from the file and n² overflows 64-bit integers past 3·10⁹.
   const double numbers = static_cast<double>(n) * static_cast<double>(n) + static_cast<double>(n);
-  if (2.0 * numbers - 1.0 > static_cast<double>(tokens.bytes()))
-    tokens.fail("the size n = " + std::to_string(n) + " needs " + std::to_string(n * n + n) +
+  if (2.0 * numbers - 1.0 > static_cast<double>(tokens.bytes())) {
+    char count[32];  // exact below 2⁵³, where a double holds every integer
+    std::snprintf(count, sizeof count, numbers < 0x1p53 ? "%.0f" : "%.3e", numbers);
+    tokens.fail("the size n = " + std::to_string(n) + " needs n² + n = " + count +
                 " numbers, more than a file of " + std::to_string(tokens.bytes()) + " bytes holds");
+  }
 
   const std::int64_t storage = tokens.integer("the matrix storage type");
   if (storage != 0)

@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -165,6 +166,31 @@ class RawFile {
     const char* pointer = text.c_str();
     write(name, type.get(), type.get(), space.get(), &pointer);
   }
+  // A dataset that declares `extent` doubles and holds none of them (contiguous, never
+  // written) or only its first chunk of 1024 (chunked and deflated): HDF5 reads what was never
+  // written as the fill value, so the extent is a claim the file's bytes do not back.
+  void declared_reals(const std::string& name, hsize_t extent, bool chunked) {
+    const Hdf5Handle space = hdf5_dataspace_handle(H5Screate_simple(1, &extent, nullptr));
+    const Hdf5Handle creation(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    REQUIRE(creation);
+    const hsize_t chunk = 1024;
+    if (chunked) {
+      REQUIRE(H5Pset_chunk(creation.get(), 1, &chunk) >= 0);
+      REQUIRE(H5Pset_deflate(creation.get(), 6) >= 0);
+    }
+    const Hdf5Handle dataset =
+        hdf5_dataset_handle(H5Dcreate2(file_.get(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(),
+                                       H5P_DEFAULT, creation.get(), H5P_DEFAULT));
+    REQUIRE(dataset);
+    if (!chunked) return;
+    const std::vector<double> first(chunk, 1.0);
+    const hsize_t start = 0;
+    const Hdf5Handle memory = hdf5_dataspace_handle(H5Screate_simple(1, &chunk, nullptr));
+    REQUIRE(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, &start, nullptr, &chunk, nullptr) >=
+            0);
+    REQUIRE(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT,
+                     first.data()) >= 0);
+  }
 
  private:
   void array(const std::string& name, hid_t type, std::size_t length, const void* values) {
@@ -196,6 +222,10 @@ struct RawProblem {
   std::vector<double> q = {-1, 0.5, -2, 0.25}, mu = {0.3, 0.7};
   bool scalar_sizes = false;      // sizes as scalar int64 datasets instead of int[1]
   bool variable_strings = false;  // info strings of variable length
+  // When > 0, q and mu declare m and m / spacedim entries that the file does not hold (see
+  // RawFile::declared_reals), instead of holding the vectors above.
+  hsize_t declared_q = 0;
+  bool declared_chunked = false;
   std::string title = "raw problem", description = "written by test_fclib_file", math_info;
   std::vector<double> guess_r, guess_u, solution_r, solution_u;
 
@@ -218,8 +248,13 @@ struct RawProblem {
     file.ints("/fclib_local/W/i", i);
     file.reals("/fclib_local/W/x", x);
     file.group("/fclib_local/vectors");
-    file.reals("/fclib_local/vectors/q", q);
-    file.reals("/fclib_local/vectors/mu", mu);
+    if (declared_q > 0) {
+      file.declared_reals("/fclib_local/vectors/q", declared_q, declared_chunked);
+      file.declared_reals("/fclib_local/vectors/mu", declared_q / spacedim, declared_chunked);
+    } else {
+      file.reals("/fclib_local/vectors/q", q);
+      file.reals("/fclib_local/vectors/mu", mu);
+    }
     file.group("/fclib_local/info");
     for (const auto& [name, text] :
          {std::pair{"title", &title}, std::pair{"description", &description},
@@ -612,6 +647,35 @@ TEST_CASE("fclib refuses sizes that do not agree", "[fclib]") {
   raw.write(path);
   REQUIRE_FCLIB_ERROR(read_fclib_problem(path), culprit);
   REQUIRE_FCLIB_ERROR(read_fclib_problem(path), "problem file '" + path + "': ");
+  CHECK(open_hdf5_objects() == 0);
+}
+
+TEST_CASE("fclib refuses a file declaring 10^9 rows it does not hold, quickly", "[fclib]") {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("huge.hdf5");
+  RawProblem raw;
+  raw.m = raw.n = 1'000'000'000;
+  std::string culprit;
+  SECTION("tiny arrays") {
+    culprit = "/fclib_local/vectors/q has 4 entries; it must have m = 1000000000";
+  }
+  SECTION("q declares 10^9 entries and holds none") {
+    raw.declared_q = 1'000'000'000;
+    culprit =
+        "/fclib_local/vectors/q declares 1000000000 entries of 8 bytes (8000000000 bytes) but "
+        "the file stores 0 bytes of it, in a file of ";
+  }
+  SECTION("q declares 10^9 entries and holds one deflated chunk") {
+    raw.declared_q = 1'000'000'000;
+    raw.declared_chunked = true;
+    culprit = "/fclib_local/vectors/q declares 1000000000 entries of 8 bytes (8000000000 bytes)";
+  }
+  raw.write(path);
+  const auto start = std::chrono::steady_clock::now();
+  REQUIRE_FCLIB_ERROR(read_fclib_problem(path), culprit);
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+  // Three reads inside the macro; each must refuse before allocating m entries.
+  CHECK(elapsed.count() < 1.0);
   CHECK(open_hdf5_objects() == 0);
 }
 

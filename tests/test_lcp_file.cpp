@@ -12,6 +12,7 @@
 #include <hdf5.h>
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -143,6 +144,26 @@ TEST_CASE("a malformed LCP file is one error naming the file and the defect", "[
   const LcpProblem problem = read_lcp_file(commented.string());
   CHECK(problem.description == "3 4 five");
   CHECK(dense_lcp(problem).constant == Eigen::Vector2d(-1, -2));
+}
+
+TEST_CASE("an LCP file declaring n = 10^9 in a few bytes is refused quickly", "[pivoting]") {
+  struct Case {
+    std::string name, text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"n-billion.dat", "1000000000\n0\n1000000000\n1000000000\n1 2\n3\n",
+       "n = 1000000000 needs n² + n = 1.000e+18 numbers, more than a file of 41 bytes"},
+      // n² overflows 64-bit integers: counted in double, never in int64 (UBSan checks this).
+      {"n-int64-max.dat", "9223372036854775807\n0\n",
+       "n = 9223372036854775807 needs n² + n = 8.507e+37 numbers"}};
+  for (const Case& test : cases) {
+    CAPTURE(test.name);
+    const fs::path path = write_text(test.name, test.text);
+    const auto start = std::chrono::steady_clock::now();
+    REQUIRE_THROWS_WITH(read_lcp_file(path.string()), Catch::Contains(test.expected));
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    CHECK(elapsed.count() < 1.0);
+  }
 }
 
 TEST_CASE("the LCP solution file holds /solution/z and /solution/w", "[pivoting]") {

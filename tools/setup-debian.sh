@@ -12,6 +12,7 @@ packages=(
   catch2                  # unit tests (2.13)
   python3 python3-numpy python3-matplotlib python3-h5py   # figures
   libsiconos-numerics-dev # the peer library, for perf/ and tests only
+  clang libclang-rt-14-dev  # libFuzzer and clang's sanitizer runtimes (tools/run-tests.sh)
 )
 
 missing=()
