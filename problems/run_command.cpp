@@ -10,10 +10,12 @@
 // after writing its problem to P-failed-<step>.hdf5 for replay; no -output file is left.
 
 #include "problems/commands.hpp"
+#include "problems/option_block.hpp"
 #include "problems/options.hpp"
 #include "problems/problem_dumps.hpp"
 #include "problems/run_output.hpp"
 #include "problems/validation/validation_scenes.hpp"
+#include "problems/wear/wear_options.hpp"
 #include "problems/wear/wear_scene.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
@@ -62,26 +64,6 @@ struct RunOptions {
   }
 };
 
-// PetscOptionsReal/Int expand to calls on `PetscOptionsObject`, the block's state, so helpers
-// called inside PetscOptionsBegin/End take it under that name.
-PetscErrorCode real_option(PetscOptionItems* PetscOptionsObject, const char* name, const char* help,
-                           double* value) {
-  PetscFunctionBeginUser;
-  PetscBool set = PETSC_FALSE;
-  PetscCall(PetscOptionsReal(name, help, "run", *value, value, &set));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode int_option(PetscOptionItems* PetscOptionsObject, const char* name, const char* help,
-                          int* value) {
-  PetscFunctionBeginUser;
-  PetscInt read = *value;
-  PetscBool set = PETSC_FALSE;
-  PetscCall(PetscOptionsInt(name, help, "run", read, &read, &set));
-  *value = static_cast<int>(read);
-  PetscFunctionReturn(0);
-}
-
 // -<scene>_radius, -<scene>_density, -<scene>_depth and -<scene>_friction of a scene's discs.
 PetscErrorCode disc_options(PetscOptionItems* PetscOptionsObject, const std::string& scene,
                             double* radius, double* density, double* depth, double* friction) {
@@ -108,48 +90,6 @@ PetscErrorCode stepping_options(PetscOptionItems* PetscOptionsObject, SceneStepp
                         &stepping->time_step));
   PetscCall(real_option(PetscOptionsObject, "-theta", "theta of the Moreau-Jean theta-method",
                         &stepping->theta));
-  PetscFunctionReturn(0);
-}
-
-// The wear case's options, in its units (µm, µs, ng: problems/wear/wear_scene.hpp).
-PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters* wear) {
-  PetscFunctionBeginUser;
-  const struct {
-    const char* name;
-    const char* help;
-    double* value;
-  } reals[] = {
-      {"-wear_length", "wear: sample length L, um", &wear->length},
-      {"-wear_height", "wear: sample height H, um", &wear->height},
-      {"-wear_radius", "wear: mean disc radius, um", &wear->mean_radius},
-      {"-wear_polydispersity", "wear: radii uniform in R (1 -/+ p)", &wear->polydispersity},
-      {"-wear_density", "wear: density, ng/um^3 (2.5e-3 = 2500 kg/m^3)", &wear->density},
-      {"-wear_depth", "wear: out-of-plane depth t, um", &wear->depth},
-      {"-wear_inclusion_fraction", "wear: area fraction of inclusions", &wear->inclusion_fraction},
-      {"-wear_inclusion_width", "wear: width of an inclusion band, um", &wear->inclusion_width},
-      {"-wear_force", "wear: normal force F on the upper body, uN (1e6 uN = 1 N)", &wear->force},
-      {"-wear_speed", "wear: sliding velocity V of the lower body, m/s", &wear->speed},
-      {"-wear_matrix_stiffness", "wear: CZM C matrix-matrix, MPa/um", &wear->matrix_stiffness},
-      {"-wear_inclusion_stiffness", "wear: CZM C inclusion-inclusion, MPa/um",
-       &wear->inclusion_stiffness},
-      {"-wear_interface_stiffness", "wear: CZM C matrix-inclusion, MPa/um",
-       &wear->interface_stiffness},
-      {"-wear_upper_stiffness", "wear: CZM C sample-upper body, MPa/um", &wear->upper_stiffness},
-      {"-wear_energy", "wear: CZM decohesion energy w, J/m^2", &wear->energy},
-      {"-wear_cutoff", "wear: adhesion below which a bond breaks", &wear->cutoff},
-      {"-wear_cohesion", "wear: cohesion gamma between debris, uN", &wear->cohesion},
-      {"-wear_lower_cohesion", "wear: cohesion gamma sample-lower body, uN", &wear->lower_cohesion},
-      {"-wear_cohesion_distance", "wear: attraction distance d_w, um", &wear->cohesion_distance},
-      {"-wear_bonding_distance", "wear: pairs closer than this are bonded at t = 0, um",
-       &wear->bonding_distance},
-  };
-  for (const auto& option : reals)
-    PetscCall(real_option(PetscOptionsObject, option.name, option.help, option.value));
-  PetscCall(int_option(PetscOptionsObject, "-wear_geometry",
-                       "wear: 0 homogeneous, 1 mixed, 2 short, 3 long inclusions",
-                       &wear->geometry));
-  PetscCall(
-      int_option(PetscOptionsObject, "-wear_seed", "wear: seed of the deposition", &wear->seed));
   PetscFunctionReturn(0);
 }
 

@@ -1,0 +1,28 @@
+#pragma once
+// Readers of one option inside a PetscOptionsBegin/End block (so that -help lists it), shared
+// by the commands' option blocks. PetscOptionsReal/Int expand to calls on
+// `PetscOptionsObject`, the block's state, so they take it under that name.
+
+#include <petscsys.h>
+
+namespace delassus {
+
+inline PetscErrorCode real_option(PetscOptionItems* PetscOptionsObject, const char* name,
+                                  const char* help, double* value) {
+  PetscFunctionBeginUser;
+  PetscBool set = PETSC_FALSE;
+  PetscCall(PetscOptionsReal(name, help, "run", *value, value, &set));
+  PetscFunctionReturn(0);
+}
+
+inline PetscErrorCode int_option(PetscOptionItems* PetscOptionsObject, const char* name,
+                                 const char* help, int* value) {
+  PetscFunctionBeginUser;
+  PetscInt read = *value;
+  PetscBool set = PETSC_FALSE;
+  PetscCall(PetscOptionsInt(name, help, "run", read, &read, &set));
+  *value = static_cast<int>(read);
+  PetscFunctionReturn(0);
+}
+
+}  // namespace delassus

@@ -1,0 +1,48 @@
+#include "problems/wear/wear_options.hpp"
+
+#include "problems/option_block.hpp"
+
+namespace delassus {
+
+PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters* wear) {
+  PetscFunctionBeginUser;
+  const struct {
+    const char* name;
+    const char* help;
+    double* value;
+  } reals[] = {
+      {"-wear_length", "wear: sample length L, um", &wear->length},
+      {"-wear_height", "wear: sample height H, um", &wear->height},
+      {"-wear_radius", "wear: mean disc radius, um", &wear->mean_radius},
+      {"-wear_polydispersity", "wear: radii uniform in R (1 -/+ p)", &wear->polydispersity},
+      {"-wear_density", "wear: density, ng/um^3 (2.5e-3 = 2500 kg/m^3)", &wear->density},
+      {"-wear_depth", "wear: out-of-plane depth t, um", &wear->depth},
+      {"-wear_inclusion_fraction", "wear: area fraction of inclusions", &wear->inclusion_fraction},
+      {"-wear_inclusion_width", "wear: width of an inclusion band, um", &wear->inclusion_width},
+      {"-wear_force", "wear: normal force F on the upper body, uN (1e6 uN = 1 N)", &wear->force},
+      {"-wear_speed", "wear: sliding velocity V of the lower body, m/s", &wear->speed},
+      {"-wear_matrix_stiffness", "wear: CZM C matrix-matrix, MPa/um", &wear->matrix_stiffness},
+      {"-wear_inclusion_stiffness", "wear: CZM C inclusion-inclusion, MPa/um",
+       &wear->inclusion_stiffness},
+      {"-wear_interface_stiffness", "wear: CZM C matrix-inclusion, MPa/um",
+       &wear->interface_stiffness},
+      {"-wear_upper_stiffness", "wear: CZM C sample-upper body, MPa/um", &wear->upper_stiffness},
+      {"-wear_energy", "wear: CZM decohesion energy w, J/m^2", &wear->energy},
+      {"-wear_cutoff", "wear: adhesion below which a bond breaks", &wear->cutoff},
+      {"-wear_cohesion", "wear: cohesion gamma between debris, uN", &wear->cohesion},
+      {"-wear_lower_cohesion", "wear: cohesion gamma sample-lower body, uN", &wear->lower_cohesion},
+      {"-wear_cohesion_distance", "wear: attraction distance d_w, um", &wear->cohesion_distance},
+      {"-wear_bonding_distance", "wear: pairs closer than this are bonded at t = 0, um",
+       &wear->bonding_distance},
+  };
+  for (const auto& option : reals)
+    PetscCall(real_option(PetscOptionsObject, option.name, option.help, option.value));
+  PetscCall(int_option(PetscOptionsObject, "-wear_geometry",
+                       "wear: 0 homogeneous, 1 mixed, 2 short, 3 long inclusions",
+                       &wear->geometry));
+  PetscCall(
+      int_option(PetscOptionsObject, "-wear_seed", "wear: seed of the deposition", &wear->seed));
+  PetscFunctionReturn(0);
+}
+
+}  // namespace delassus
