@@ -36,4 +36,19 @@ ContactSet::Update ContactSet::update(std::span<const ContactKey> keys) {
   return update;
 }
 
+void ContactSet::restore(std::vector<PersistentContact> contacts, std::uint64_t next_id) {
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    if (k > 0 && !(contacts[k - 1].key < contacts[k].key))
+      throw Error("contact set: restored contact " + std::to_string(k) +
+                  " is not after the previous one; keys must be sorted and unique");
+    if (contacts[k].id >= next_id)
+      throw Error("contact set: restored contact " + std::to_string(k) + " has id " +
+                  std::to_string(contacts[k].id) + ", not below the next id " +
+                  std::to_string(next_id));
+  }
+  contacts_ = std::move(contacts);
+  previous_.clear();
+  next_id_ = next_id;
+}
+
 }  // namespace delassus

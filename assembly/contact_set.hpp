@@ -65,9 +65,15 @@ class ContactSet {
   // Linear in the sizes (one merge of two sorted sequences).
   Update update(std::span<const ContactKey> keys);
 
+  // Replaces the set by `contacts` (a checkpoint's, assembly/moreau_jean.hpp StepperSnapshot),
+  // with `next_id` the id the next new contact gets. Throws Error unless the keys are strictly
+  // increasing and every id is below `next_id` (so no id is ever given twice).
+  void restore(std::vector<PersistentContact> contacts, std::uint64_t next_id);
+
   std::span<PersistentContact> contacts() { return contacts_; }
   std::span<const PersistentContact> contacts() const { return contacts_; }
   int size() const { return static_cast<int>(contacts_.size()); }
+  std::uint64_t next_id() const { return next_id_; }
 
  private:
   std::vector<PersistentContact> contacts_;

@@ -355,6 +355,70 @@ int MoreauJeanStepper::create_bonds(double bonding_distance) {
   return created;
 }
 
+StepperSnapshot MoreauJeanStepper::snapshot() const {
+  StepperSnapshot snapshot;
+  snapshot.time = time_;
+  snapshot.steps = steps_;
+  snapshot.positions = state_.positions;
+  snapshot.angles = state_.angles;
+  snapshot.velocities = state_.velocities;
+  snapshot.kinds = state_.kinds;
+  snapshot.imposed = state_.imposed;
+  snapshot.gravity = state_.gravity;
+  const auto contacts = contacts_.contacts();
+  snapshot.contacts.assign(contacts.begin(), contacts.end());
+  snapshot.next_contact_id = contacts_.next_id();
+  return snapshot;
+}
+
+void MoreauJeanStepper::restore(const StepperSnapshot& snapshot) {
+  const auto bodies = static_cast<std::size_t>(state_.bodies());
+  const auto fail = [](const std::string& what) {
+    throw Error("cannot restore the time stepper: " + what);
+  };
+  if (snapshot.positions.size() != bodies || snapshot.angles.size() != bodies ||
+      snapshot.velocities.size() != bodies || snapshot.kinds.size() != bodies ||
+      snapshot.imposed.size() != bodies)
+    fail("the snapshot's body arrays do not have one entry per body (" + std::to_string(bodies) +
+         ")");
+  if (!std::isfinite(snapshot.time) || snapshot.time < 0.0 || snapshot.steps < 0)
+    fail("time " + number(snapshot.time) + " and step " + std::to_string(snapshot.steps) +
+         " must be finite and >= 0");
+  for (std::size_t k = 0; k < bodies; ++k)
+    if (!snapshot.positions[k].allFinite() || !std::isfinite(snapshot.angles[k]) ||
+        !snapshot.velocities[k].allFinite() || !snapshot.imposed[k].allFinite())
+      fail("body " + std::to_string(k) + " has a non-finite value");
+  if (!snapshot.gravity.allFinite()) fail("gravity is not finite");
+  const auto contactors = static_cast<int>(state_.contactors.size());
+  const auto walls = static_cast<int>(walls_.size());
+  for (std::size_t alpha = 0; alpha < snapshot.contacts.size(); ++alpha) {
+    const PersistentContact& contact = snapshot.contacts[alpha];
+    const ContactKey& key = contact.key;
+    const bool known =
+        key.a >= 0 && key.a < contactors && key.b >= 0 &&
+        (key.against_wall ? key.b < walls && key.image == 0 : key.b < contactors && key.a < key.b);
+    if (!known) fail("contact " + std::to_string(alpha) + " names no pair of this scene");
+    const Bond& bond = contact.bond;
+    if (!contact.impulse.allFinite() || contact.age < 0 || !std::isfinite(bond.adhesion) ||
+        !std::isfinite(bond.initial_gap) || !std::isfinite(bond.tangential_jump) ||
+        !std::isfinite(bond.area) || bond.adhesion < 0.0 || bond.adhesion > 1.0 || bond.area < 0.0)
+      fail("contact " + std::to_string(alpha) +
+           " has a non-finite or out-of-range impulse, age or bond");
+  }
+  contacts_.restore(snapshot.contacts, snapshot.next_contact_id);
+  time_ = snapshot.time;
+  steps_ = snapshot.steps;
+  state_.positions = snapshot.positions;
+  state_.angles = snapshot.angles;
+  state_.velocities = snapshot.velocities;
+  state_.kinds = snapshot.kinds;
+  state_.imposed = snapshot.imposed;
+  state_.gravity = snapshot.gravity;
+  pattern_valid_ = false;
+  kinematics_.clear();
+  problem_.reset();
+}
+
 StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
   StepRecord record;
   record.step = steps_ + 1;

@@ -86,6 +86,25 @@ struct StepRecord {
   double seconds_update = 0.0;
 };
 
+// What a stepper carries from one step to the next that changes the next steps' results, as
+// plain data (problems/checkpoint.hpp writes it to HDF5): the clock, the bodies' configuration,
+// velocities and driving (scenes may change imposed values and kinds between steps), and the
+// persistent contact set (ids, warm-start impulses, ages, bonds) with the next contact id.
+// Everything else (the W pattern, frames, laws of a step) is rebuilt by the next step; a
+// restored stepper rebuilds W's pattern at its first step (StepRecord::pattern_reused false).
+struct StepperSnapshot {
+  double time = 0.0;
+  int steps = 0;
+  std::vector<Eigen::Vector2d> positions;
+  std::vector<double> angles;
+  std::vector<DiscVector> velocities;
+  std::vector<DofKinds> kinds;
+  std::vector<DiscVector> imposed;
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();
+  std::vector<PersistentContact> contacts;
+  std::uint64_t next_contact_id = 0;
+};
+
 class MoreauJeanStepper {
  public:
   // Called with the problem of a step whose solve failed, before step() throws; what it returns
@@ -118,6 +137,13 @@ class MoreauJeanStepper {
   const std::vector<ContactKinematics>& kinematics() const { return kinematics_; }
   double time() const { return time_; }
   int steps() const { return steps_; }
+
+  StepperSnapshot snapshot() const;
+  // Continues from `snapshot` (taken from a stepper built the same way: same bodies, contactors
+  // and walls). Throws Error when its arrays do not have one entry per body, a value is not
+  // finite, a time or step count is negative, or a contact names a contactor or wall that does
+  // not exist (ContactSet::restore checks the keys' order and the ids).
+  void restore(const StepperSnapshot& snapshot);
 
   void set_failure_handler(FailureHandler handler) { failure_handler_ = std::move(handler); }
 

@@ -8,7 +8,11 @@
 // contact problems of those steps (problems/problem_dumps.hpp).
 // A step whose contact solve does not converge stops the run with an error (exit status 1),
 // after writing its problem to P-failed-<step>.hdf5 for replay; no -output file is left.
+// -checkpoint FILE [-checkpoint_every N] [-checkpoint_seconds T] writes checkpoints
+// (problems/checkpoint.hpp), -restart FILE continues from one; SIGINT / SIGTERM finish the step,
+// write a checkpoint, say how to continue and exit with 130 / 143 (docs/run.md).
 
+#include "problems/checkpoint.hpp"
 #include "problems/commands.hpp"
 #include "problems/option_block.hpp"
 #include "problems/options.hpp"
@@ -23,6 +27,8 @@
 #include <petscsys.h>
 
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -38,6 +44,10 @@ struct RunFiles {
   int output_every = 0;  // 0: snapshots before the first and after the last step only
   std::optional<std::string> dump_steps_text;
   std::string dump_prefix;  // default: the scene's name
+  std::optional<std::string> checkpoint;
+  int checkpoint_every = 0;         // 0: not by steps
+  double checkpoint_seconds = 0.0;  // 0: not by wall time
+  std::optional<std::string> restart;
 };
 
 struct RunOptions {
@@ -120,6 +130,22 @@ PetscErrorCode read_run_options(RunOptions* options) {
   PetscCall(PetscOptionsString("-cs_dump_prefix", "Dumped problems go to PREFIX-<step>.hdf5", "run",
                                text, text, sizeof text, &set));
   options->files.dump_prefix = text;
+  text[0] = '\0';
+  PetscCall(PetscOptionsString("-checkpoint",
+                               "Checkpoint file of the run (-checkpoint_every, "
+                               "-checkpoint_seconds; and on SIGINT/SIGTERM)",
+                               "run", text, text, sizeof text, &set));
+  if (set) options->files.checkpoint = text;
+  PetscCall(int_option(PetscOptionsObject, "-checkpoint_every",
+                       "A checkpoint every N steps (0: not by steps)",
+                       &options->files.checkpoint_every));
+  PetscCall(real_option(PetscOptionsObject, "-checkpoint_seconds",
+                        "A checkpoint when T s of wall time passed since the last (0: not by time)",
+                        &options->files.checkpoint_seconds));
+  text[0] = '\0';
+  PetscCall(PetscOptionsString("-restart", "Continue the run from this checkpoint file", "run",
+                               text, text, sizeof text, &set));
+  if (set) options->files.restart = text;
 
   DropParameters& drop = options->drop;
   PetscCall(disc_options(PetscOptionsObject, "drop", &drop.radius, &drop.density, &drop.depth,
@@ -203,11 +229,66 @@ void print_totals(const RunTotals& totals) {
       totals.seconds_assemble, totals.seconds_solve, totals.seconds_update);
 }
 
-// Writes -output and the problem dumps from the scene's observer.
+// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none did. The handler only
+// sets it (async-signal-safe); the recorder looks after each step.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void remember_stop_signal(int signal) {
+  stop_signal = signal;
+}
+
+// While alive, SIGINT and SIGTERM set stop_signal instead of ending the process (or running
+// PETSc's handler, which PetscInitialize installed: it prints a traceback and aborts). Installed
+// after PetscInitialize, so ours is the one that runs; the previous handlers come back
+// afterwards. SA_RESETHAND: a second Ctrl-C ends the run at once, as the user then expects.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction action = {};
+    action.sa_handler = remember_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART | SA_RESETHAND;
+    sigaction(SIGINT, &action, &previous_interrupt_);
+    sigaction(SIGTERM, &action, &previous_terminate_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  ~StopSignals() {
+    sigaction(SIGINT, &previous_interrupt_, nullptr);
+    sigaction(SIGTERM, &previous_terminate_, nullptr);
+  }
+
+ private:
+  struct sigaction previous_interrupt_ = {}, previous_terminate_ = {};
+};
+
+// Thrown by the recorder after the checkpoint of an interrupted run is written.
+struct RunInterrupted {
+  int signal;
+  int step;
+  std::string checkpoint;
+};
+
+// Where an interrupted run without -checkpoint writes its checkpoint: beside -output
+// (RUN-interrupted.checkpoint.h5 for RUN.h5), else SCENE-interrupted.checkpoint.h5 in the
+// working directory.
+std::string interrupted_checkpoint_path(const RunFiles& files, const std::string& scene) {
+  if (files.checkpoint) return *files.checkpoint;
+  if (!files.output) return scene + "-interrupted.checkpoint.h5";
+  std::string stem = *files.output;
+  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".h5") == 0) stem.resize(stem.size() - 3);
+  return stem + "-interrupted.checkpoint.h5";
+}
+
+// Writes -output, the checkpoints and the problem dumps from the scene's observer, and
+// restores the stepper from -restart.
 class RunRecorder {
  public:
-  // `steps`: the scene's number of steps (its last one gets a snapshot).
-  RunRecorder(const RunFiles& files, RunDescription description, int steps)
+  // `steps`: the scene's number of steps (its last one gets a snapshot; 0: no bound).
+  // `checkpointable`: whether the scene runs its loop from stepper.steps() (every validation
+  // scene; not the wear scene yet).
+  RunRecorder(const RunFiles& files, RunDescription description, int steps, bool checkpointable)
       : files_(files),
         steps_(steps),
         description_(std::move(description)),
@@ -218,6 +299,33 @@ class RunRecorder {
     if (files.output_every < 0)
       throw Error("option -output_every: value " + std::to_string(files.output_every) +
                   " is not allowed; must be >= 0");
+    if (files.checkpoint_every < 0)
+      throw Error("option -checkpoint_every: value " + std::to_string(files.checkpoint_every) +
+                  " is not allowed; must be >= 0 (0: not by steps)");
+    if (!(files.checkpoint_seconds >= 0.0) || !std::isfinite(files.checkpoint_seconds)) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", files.checkpoint_seconds);
+      throw Error(std::string("option -checkpoint_seconds: value ") + value +
+                  " is not allowed; must be >= 0 and finite (0: not by time)");
+    }
+    if (!files.checkpoint && (files.checkpoint_every > 0 || files.checkpoint_seconds > 0.0))
+      throw Error(std::string("option ") +
+                  (files.checkpoint_every > 0 ? "-checkpoint_every" : "-checkpoint_seconds") +
+                  " needs -checkpoint FILE, the file to write");
+    if (!checkpointable && (files.checkpoint || files.restart))
+      throw Error("option " + std::string(files.restart ? "-restart" : "-checkpoint") +
+                  ": -scene " + description_.scene +
+                  " does not support checkpoints yet; scenes drop, incline, column, chain, "
+                  "packing and bond do");
+    if (files.restart) {
+      restart_.emplace(*files.restart);
+      restart_->check_options(description_.scene, description_.command, steps);
+      if (files.output && !restart_->has_output())
+        throw Error("option -output: checkpoint '" + *files.restart +
+                    "' holds no output (its run had no -output), so a restarted run cannot "
+                    "continue one");
+    }
+    if (checkpointable) signals_.emplace();
   }
 
   SceneObserver observer() {
@@ -230,10 +338,27 @@ class RunRecorder {
         return "its contact problem is in " + file + " (replay: delassus solve -problem " + file +
                ")";
       });
-      if (files_.output) {
+      if (restart_) {
+        try {
+          stepper.restore(restart_->snapshot_for(stepper));
+        } catch (const Error& error) {
+          throw Error("checkpoint '" + restart_->path() + "' cannot be used: " + error.what());
+        }
+        if (files_.output)
+          output_ = std::make_unique<RunOutput>(*files_.output, restart_->output_group(),
+                                                restart_->path());
+        std::printf("restarted from %s at step %d (t = %.9g s)\n", restart_->path().c_str(),
+                    stepper.steps(), stepper.time());
+        first_step_ = stepper.steps() + 1;
+        restart_.reset();  // closes the checkpoint: the run may write over it
+      } else if (files_.output) {
         output_ = std::make_unique<RunOutput>(*files_.output, description_, stepper.state());
         output_->snapshot(stepper.state(), 0, stepper.time());
       }
+      started_ = last_report_ = last_checkpoint_ = std::chrono::steady_clock::now();
+    };
+    observer.measured = [this](std::span<const SceneMeasure> measures) {
+      if (output_) output_->append_measures(measures);
     };
     observer.stepped = [this](const MoreauJeanStepper& stepper, const StepRecord& record) {
       report_progress(record);
@@ -246,6 +371,7 @@ class RunRecorder {
       if (record.solved &&
           dumps_.write_if_wanted(record.step, *stepper.last_problem(), stepper.last_impulse()))
         ++dumped_;
+      checkpoint_if_due(stepper, record);
     };
     return observer;
   }
@@ -257,11 +383,10 @@ class RunRecorder {
   // A line every 5 s of wall time: simulated time, steps per second, time left.
   void report_progress(const StepRecord& record) {
     const auto now = std::chrono::steady_clock::now();
-    if (record.step == 1) started_ = last_report_ = now;
     if (now - last_report_ < std::chrono::seconds(5) || steps_ <= 0) return;
     last_report_ = now;
     const double elapsed = std::chrono::duration<double>(now - started_).count();
-    const double rate = record.step / elapsed;
+    const double rate = (record.step - first_step_ + 1) / elapsed;
     std::fprintf(stderr, "  step %d/%d, t = %.6g, %.3g steps/s, %d contacts, about %.0f s left\n",
                  record.step, steps_, record.time, rate, record.contacts,
                  (steps_ - record.step) / rate);
@@ -269,6 +394,8 @@ class RunRecorder {
 
   // After the scene returned: the file renamed into place.
   void finish() {
+    if (first_step_ > 1)
+      std::printf("  (restarted: the measures above are of steps %d on)\n", first_step_);
     if (dumped_ > 0)
       std::printf("  wrote %d contact problems to %s-<step>.hdf5\n", dumped_,
                   files_.dump_prefix.c_str());
@@ -277,14 +404,40 @@ class RunRecorder {
     std::printf("  wrote %s\n", output_->path().c_str());
   }
 
+  // After an interruption: the output's temporary removed, -output left as it was.
+  void abandon() { output_.reset(); }
+
  private:
+  void checkpoint_if_due(const MoreauJeanStepper& stepper, const StepRecord& record) {
+    const int signal = stop_signal;
+    const bool last = steps_ > 0 && record.step >= steps_;
+    if (signal != 0 && !last) {
+      const std::string path = interrupted_checkpoint_path(files_, description_.scene);
+      write_checkpoint(path, description_.scene, description_.command, stepper, output_.get());
+      throw RunInterrupted{signal, record.step, path};
+    }
+    if (!files_.checkpoint) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool by_steps = files_.checkpoint_every > 0 && record.step % files_.checkpoint_every == 0;
+    const bool by_time =
+        files_.checkpoint_seconds > 0.0 &&
+        std::chrono::duration<double>(now - last_checkpoint_).count() >= files_.checkpoint_seconds;
+    if (!by_steps && !by_time) return;
+    write_checkpoint(*files_.checkpoint, description_.scene, description_.command, stepper,
+                     output_.get());
+    last_checkpoint_ = now;
+  }
+
   RunFiles files_;
   int steps_;
   RunDescription description_;
   ProblemDumps dumps_;
+  std::optional<Checkpoint> restart_;
+  std::optional<StopSignals> signals_;
   std::unique_ptr<RunOutput> output_;
   int dumped_ = 0;
-  std::chrono::steady_clock::time_point started_, last_report_;
+  int first_step_ = 1;
+  std::chrono::steady_clock::time_point started_, last_report_, last_checkpoint_;
 };
 
 // PREFIX-damage.png and PREFIX-particles.png beside RUN.h5 (PREFIX = RUN without .h5), by
@@ -310,28 +463,9 @@ std::string command_line() {
   return text;
 }
 
-}  // namespace
-
-int run_run_command() {
-  RunOptions options;
-  DELASSUS_PETSC(read_run_options(&options));
-  ContactSolver solver;
-  // Defaults for small scenes solved to near rounding; -cs_tol / -cs_max_it override.
-  solver.set_tolerance(1e-10);
-  solver.set_max_iterations(100000);
-  if (options.scene == "packing" || options.scene == "wear") {
-    // A dense packing: NSGS stalls near 1e-7 on some steps (rank-deficient W), where the
-    // proximal Newton finishes in well under a second (docs/run.md).
-    solver.set_tolerance(1e-8);
-    solver.set_max_iterations(20000);
-    solver.set_fallback_type("prox");
-  }
-  solver.set_from_options();
-  if (help_requested()) return 0;
-
+// Runs the scene of -scene with the recorder's observer and prints its summary.
+void run_scene(const RunOptions& options, ContactSolver& solver, RunRecorder& recorder) {
   const std::string& scene = options.scene;
-  RunRecorder recorder(options.files, {scene, 0.0, 0.0, command_line()},
-                       options.stepping_of_scene().steps);
   const SceneObserver observer = recorder.observer();
   if (scene == "drop") {
     const DropResult r = run_drop_scene(options.drop, solver, observer);
@@ -393,11 +527,6 @@ int run_run_command() {
         r.analytic_peak_traction, r.analytic_peak_opening, r.energy, r.analytic_energy,
         r.max_softening_deviation);
     print_totals(r.totals);
-    recorder.scene_series("opening", r.opening);
-    recorder.scene_series("shear", r.shear);
-    recorder.scene_series("traction_normal", r.traction_normal);
-    recorder.scene_series("traction_shear", r.traction_shear);
-    recorder.scene_series("adhesion", r.adhesion);
     recorder.finish();
   } else if (scene == "wear") {
     const WearResult r = run_wear_scene(options.wear, solver, observer);
@@ -412,26 +541,56 @@ int run_run_command() {
         "%d third-body discs, mean friction (second half) %.4f\n",
         r.discs, r.inclusion_discs, r.bonds, r.contacts, last.time, last.damage, last.damage_matrix,
         last.damage_interface, last.damage_inclusion, last.third_body, friction);
+    std::printf(
+        "  settling before bonding: %d steps, %ld solver iterations, upper body down %.4g um, "
+        "largest speed at its end %.3g m/s (then set to 0)\n",
+        options.wear.settle_steps, r.settle_iterations, r.settle_descent, r.settle_speed);
     print_totals(r.totals);
-    const auto column = [&](auto member) {
-      std::vector<double> values;
-      for (const WearMeasures& m : r.series) values.push_back(static_cast<double>(m.*member));
-      return values;
-    };
-    recorder.scene_series("time", column(&WearMeasures::time));
-    recorder.scene_series("damage", column(&WearMeasures::damage));
-    recorder.scene_series("damage_matrix", column(&WearMeasures::damage_matrix));
-    recorder.scene_series("damage_interface", column(&WearMeasures::damage_interface));
-    recorder.scene_series("damage_inclusion", column(&WearMeasures::damage_inclusion));
-    recorder.scene_series("friction", column(&WearMeasures::friction));
-    recorder.scene_series("third_body", column(&WearMeasures::third_body));
-    recorder.scene_series("upper_height", column(&WearMeasures::upper_height));
     recorder.scene_series("particle_adhesion", r.particle_adhesion);
     recorder.finish();
     if (options.files.output && options.wear_figures) draw_wear_figures(*options.files.output);
   } else {
     throw Error("option -scene: value '" + scene +
                 "' is not allowed; must be drop, incline, column, chain, packing, bond or wear");
+  }
+}
+
+}  // namespace
+
+int run_run_command() {
+  RunOptions options;
+  DELASSUS_PETSC(read_run_options(&options));
+  ContactSolver solver;
+  // Defaults for small scenes solved to near rounding; -cs_tol / -cs_max_it override.
+  solver.set_tolerance(1e-10);
+  solver.set_max_iterations(100000);
+  if (options.scene == "packing" || options.scene == "wear") {
+    // A dense packing: NSGS stalls near 1e-7 on some steps (rank-deficient W), where the
+    // proximal Newton finishes in well under a second (docs/run.md).
+    solver.set_tolerance(1e-8);
+    solver.set_max_iterations(20000);
+    solver.set_fallback_type("prox");
+  }
+  // The bonded sample: the semismooth Newton needs ≈ 5 iterations a step where NSGS needs
+  // ≈ 1000 sweeps (the springs couple the whole sample): docs/wear.md, "Solver".
+  if (options.scene == "wear") solver.set_type("nsn");
+  solver.set_from_options();
+  if (help_requested()) return 0;
+
+  const std::string& scene = options.scene;
+  RunRecorder recorder(options.files, {scene, 0.0, 0.0, command_line()},
+                       options.stepping_of_scene().steps, true);
+  try {
+    run_scene(options, solver, recorder);
+  } catch (const RunInterrupted& interrupted) {
+    recorder.abandon();
+    std::fflush(stdout);
+    std::fprintf(stderr,
+                 "delassus: %s: stopped after step %d; checkpoint written to %s\n"
+                 "  continue with: delassus run <the same options> -restart %s\n",
+                 interrupted.signal == SIGINT ? "SIGINT" : "SIGTERM", interrupted.step,
+                 interrupted.checkpoint.c_str(), interrupted.checkpoint.c_str());
+    return 128 + interrupted.signal;  // 130, 143: as shells report a process ended by them
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 namespace delassus {
 
@@ -84,10 +85,10 @@ void create_series(const std::string& path, hid_t group, const char* name, hid_t
   const Hdf5Handle space = hdf5_dataspace_handle(H5Screate_simple(1, &initial, &unlimited));
   const Hdf5Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (!space || !properties || H5Pset_chunk(properties.get(), 1, &rows) < 0)
-    fail(path, std::string("dataset /steps/") + name);
+    fail(path, std::string("dataset ") + name);
   const Hdf5Handle dataset = hdf5_dataset_handle(
       H5Dcreate2(group, name, type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT));
-  if (!dataset) fail(path, std::string("dataset /steps/") + name);
+  if (!dataset) fail(path, std::string("dataset ") + name);
 }
 
 // Appends `count` rows at `offset` to the 1D dataset `name` of `group`.
@@ -96,14 +97,14 @@ void append_series(const std::string& path, hid_t group, const char* name, hid_t
   const Hdf5Handle dataset = hdf5_dataset_handle(H5Dopen2(group, name, H5P_DEFAULT));
   const hsize_t extent = offset + count, start = offset, rows = count;
   if (!dataset || H5Dset_extent(dataset.get(), &extent) < 0)
-    fail(path, std::string("extending /steps/") + name);
+    fail(path, std::string("extending ") + name);
   const Hdf5Handle file_space = hdf5_dataspace_handle(H5Dget_space(dataset.get()));
   const Hdf5Handle memory_space = hdf5_dataspace_handle(H5Screate_simple(1, &rows, nullptr));
   if (!file_space || !memory_space ||
       H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &rows, nullptr) < 0 ||
       H5Dwrite(dataset.get(), memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT,
                values) < 0)
-    fail(path, std::string("writing /steps/") + name);
+    fail(path, std::string("writing ") + name);
 }
 
 // A dataset rows × columns (columns = 0: 1D) of doubles or ints.
@@ -119,6 +120,32 @@ void write_array(const std::string& path, hid_t group, const char* name, hid_t f
       (rows > 0 && H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0))
     fail(path, std::string("dataset ") + name);
 }
+
+// The length of the 1D dataset `name` of `group`, or nothing when it is not there or not 1D.
+std::optional<std::size_t> series_length(hid_t group, const char* name) {
+  if (H5Lexists(group, name, H5P_DEFAULT) <= 0) return std::nullopt;
+  const Hdf5Handle dataset = hdf5_dataset_handle(H5Dopen2(group, name, H5P_DEFAULT));
+  const Hdf5Handle space =
+      dataset ? hdf5_dataspace_handle(H5Dget_space(dataset.get())) : Hdf5Handle{};
+  if (!space || H5Sget_simple_extent_ndims(space.get()) != 1) return std::nullopt;
+  hsize_t length = 0;
+  H5Sget_simple_extent_dims(space.get(), &length, nullptr);
+  return static_cast<std::size_t>(length);
+}
+
+// Whether `name` in `group` is a 1D dataset of unlimited length (an appended series).
+bool is_appended_series(hid_t group, const char* name) {
+  const Hdf5Handle dataset = hdf5_dataset_handle(H5Dopen2(group, name, H5P_DEFAULT));
+  const Hdf5Handle space =
+      dataset ? hdf5_dataspace_handle(H5Dget_space(dataset.get())) : Hdf5Handle{};
+  if (!space || H5Sget_simple_extent_ndims(space.get()) != 1) return false;
+  hsize_t length = 0, maximum = 0;
+  H5Sget_simple_extent_dims(space.get(), &length, &maximum);
+  return maximum == H5S_UNLIMITED;
+}
+
+// The groups of a run file, in the order they are copied.
+constexpr const char* kGroups[] = {"run", "steps", "snapshots", "scene"};
 
 }  // namespace
 
@@ -154,12 +181,71 @@ RunOutput::RunOutput(std::string path, const RunDescription& description, const 
     if (!reason) fail(path_, "the reason string type");
     create_series(path_, steps.get(), "reason", reason.get(), kRowBlock);
   } catch (...) {
-    file_.close();
-    std::error_code ignored;
-    std::filesystem::remove(temporary_, ignored);
+    remove_temporary_on_failure();
     throw;
   }
   pending_.reserve(kRowBlock);
+}
+
+RunOutput::RunOutput(std::string path, hid_t saved, const std::string& checkpoint)
+    : path_(std::move(path)), temporary_(temporary_path(path_)) {
+  file_ = hdf5_file_handle(H5Fcreate(temporary_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  if (!file_)
+    throw Error("option -output: cannot create '" + path_ + "' (temporary '" + temporary_ +
+                "'): check that its folder exists and is writable");
+  const auto refuse = [&](const std::string& what) {
+    throw Error("checkpoint '" + checkpoint + "': its copy of the run output " + what);
+  };
+  try {
+    for (const char* group : kGroups) {
+      if (H5Lexists(saved, group, H5P_DEFAULT) <= 0) {
+        if (std::strcmp(group, "scene") == 0) continue;  // a scene without measures
+        refuse(std::string("has no group ") + group);
+      }
+      if (H5Ocopy(saved, group, file_.get(), group, H5P_DEFAULT, H5P_DEFAULT) < 0)
+        fail(path_,
+             std::string("copying group /") + group + " from checkpoint '" + checkpoint + "'");
+    }
+    const Hdf5Handle steps = hdf5_group_handle(H5Gopen2(file_.get(), "/steps", H5P_DEFAULT));
+    const auto length = series_length(steps.get(), "step");
+    if (!length) refuse("has no 1D /steps/step");
+    rows_written_ = *length;
+    std::vector<const char*> columns = {"reason"};
+    for (const RealColumn& column : kRealColumns) columns.push_back(column.name);
+    for (const IntegerColumn& column : kIntegerColumns) columns.push_back(column.name);
+    for (const char* column : columns)
+      if (series_length(steps.get(), column) != length)
+        refuse(std::string("has /steps/") + column + " missing or not of " +
+               std::to_string(*length) + " rows like /steps/step");
+    if (H5Lexists(file_.get(), "/scene", H5P_DEFAULT) > 0) {
+      const Hdf5Handle scene = hdf5_group_handle(H5Gopen2(file_.get(), "/scene", H5P_DEFAULT));
+      H5G_info_t info;
+      if (!scene || H5Gget_info(scene.get(), &info) < 0) refuse("has an unreadable /scene");
+      std::optional<std::size_t> measured;
+      for (hsize_t k = 0; k < info.nlinks; ++k) {
+        char name[256] = "";
+        if (H5Lget_name_by_idx(scene.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name,
+                               H5P_DEFAULT) < 0 ||
+            !is_appended_series(scene.get(), name))
+          continue;
+        const auto rows = series_length(scene.get(), name);
+        if (measured && rows != measured)
+          refuse(std::string("has /scene/") + name + " of another length than the others");
+        measured = rows;
+      }
+      measure_rows_written_ = measured.value_or(0);
+    }
+  } catch (...) {
+    remove_temporary_on_failure();
+    throw;
+  }
+  pending_.reserve(kRowBlock);
+}
+
+void RunOutput::remove_temporary_on_failure() {
+  file_.close();
+  std::error_code ignored;
+  std::filesystem::remove(temporary_, ignored);
 }
 
 RunOutput::~RunOutput() {
@@ -245,20 +331,72 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
               phases.data());
 }
 
-void RunOutput::scene_series(const std::string& name, const std::vector<double>& values) {
+void RunOutput::append_measures(std::span<const SceneMeasure> measures) {
+  if (measure_names_.empty()) {
+    for (const SceneMeasure& measure : measures) measure_names_.emplace_back(measure.name);
+    pending_measures_.assign(measure_names_.size(), {});
+  }
+  if (measures.size() != measure_names_.size())
+    fail(path_, "a step gave " + std::to_string(measures.size()) + " scene measures, not " +
+                    std::to_string(measure_names_.size()) + " like the first");
+  for (std::size_t k = 0; k < measures.size(); ++k) {
+    if (measure_names_[k] != measures[k].name)
+      fail(path_, std::string("scene measure ") + measures[k].name + " in the place of " +
+                      measure_names_[k]);
+    pending_measures_[k].push_back(measures[k].value);
+  }
+  if (pending_measures_.front().size() == kRowBlock) flush_measures();
+}
+
+void RunOutput::flush_measures() {
+  if (pending_measures_.empty() || pending_measures_.front().empty()) return;
+  const Hdf5Handle group = scene_group();
+  for (std::size_t k = 0; k < measure_names_.size(); ++k) {
+    const char* name = measure_names_[k].c_str();
+    if (H5Lexists(group.get(), name, H5P_DEFAULT) <= 0) {
+      if (measure_rows_written_ > 0) fail(path_, std::string("/scene/") + name + " is missing");
+      create_series(path_, group.get(), name, H5T_IEEE_F64LE, kRowBlock);
+    }
+    append_series(path_, group.get(), name, H5T_NATIVE_DOUBLE, measure_rows_written_,
+                  pending_measures_[k].size(), pending_measures_[k].data());
+  }
+  measure_rows_written_ += pending_measures_.front().size();
+  for (std::vector<double>& values : pending_measures_) values.clear();
+}
+
+Hdf5Handle RunOutput::scene_group() {
   if (H5Lexists(file_.get(), "/scene", H5P_DEFAULT) <= 0) {
     const Hdf5Handle created =
         hdf5_group_handle(H5Gcreate2(file_.get(), "/scene", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
     if (!created) fail(path_, "group /scene");
   }
-  const Hdf5Handle group = hdf5_group_handle(H5Gopen2(file_.get(), "/scene", H5P_DEFAULT));
+  Hdf5Handle group = hdf5_group_handle(H5Gopen2(file_.get(), "/scene", H5P_DEFAULT));
   if (!group) fail(path_, "group /scene");
+  return group;
+}
+
+void RunOutput::save_into(hid_t group) {
+  flush_rows();
+  flush_measures();
+  for (const char* name : kGroups) {
+    if (H5Lexists(file_.get(), name, H5P_DEFAULT) <= 0) continue;
+    if (H5Ocopy(file_.get(), name, group, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
+      fail(path_, std::string("copying /") + name + " into a checkpoint");
+  }
+}
+
+void RunOutput::scene_series(const std::string& name, const std::vector<double>& values) {
+  const Hdf5Handle group = scene_group();
+  if (H5Lexists(group.get(), name.c_str(), H5P_DEFAULT) > 0 &&
+      H5Ldelete(group.get(), name.c_str(), H5P_DEFAULT) < 0)
+    fail(path_, "replacing /scene/" + name);
   write_array(path_, group.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.size(), 0,
               values.data());
 }
 
 void RunOutput::finish() {
   flush_rows();
+  flush_measures();
   if (file_.close() < 0) fail(path_, "closing the temporary file failed");
   finished_ = true;  // from here the temporary is gone either way
   rename_into_place(temporary_, path_, "run output");

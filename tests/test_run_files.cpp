@@ -196,7 +196,7 @@ TEST_CASE("two runs with the same options write identical datasets", "[run_files
   for (const char* name : {"a.h5", "b.h5"}) {
     files.push_back((directory / name).string());
     const CommandResult run = run_cli(
-        "run -scene wear -steps 15 -wear_figures 0 -output_every 5 "
+        "run -scene wear -steps 15 -wear_settle_steps 30 -wear_figures 0 -output_every 5 "
         "-output " +
         files.back());
     INFO(run.output);

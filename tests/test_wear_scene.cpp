@@ -17,6 +17,7 @@ using namespace delassus;
 TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
   WearParameters parameters;
   parameters.stepping.steps = 30;
+  parameters.settle_steps = 40;
   ContactSolver solver = delassus::testing::dense_packing_solver();
   const WearResult r = run_wear_scene(parameters, solver);
   std::printf("wear: %d discs, %d in inclusions, %d bonds; damage after 30 steps %.4f\n", r.discs,
@@ -27,7 +28,7 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
   // Geometry 1 bands: about 10 % of the area, so 5–20 % of the discs.
   CHECK(r.inclusion_discs > 0.05 * r.discs);
   CHECK(r.inclusion_discs < 0.20 * r.discs);
-  // Every touching pair of the deposition is bonded: at least two per disc (each rests on two).
+  // Every touching pair of the settled bed is bonded: at least two per disc (each rests on two).
   CHECK(r.bonds >= 2 * r.discs - 30);
   REQUIRE(r.series.size() == 30);
   double previous = 0.0;
@@ -49,12 +50,35 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
   }
 }
 
+// The point of settling before bonding (wear_scene.cpp): the bonded sample carries F without
+// breaking, and only the shear wears it. A 10 × 5 µm sample, the default laws and loads.
+TEST_CASE("the settled sample carries the load unbroken; the shear damages it", "[wear]") {
+  WearParameters parameters;
+  parameters.length = 10.0;
+  parameters.height = 5.0;
+  parameters.stepping.steps = 400;
+  ContactSolver solver;
+  solver.set_type("nsn");
+  solver.set_tolerance(1e-8);
+  solver.set_fallback_type("prox");
+  solver.set_from_options();
+  WearParameters at_rest = parameters;
+  at_rest.speed = 1e-9;  // m/s: the load alone
+  const WearResult loaded = run_wear_scene(at_rest, solver);
+  const WearResult sheared = run_wear_scene(parameters, solver);
+  std::printf("10 x 5 um, 400 steps: damage under F alone %.4f, sheared at 1 m/s %.4f\n",
+              loaded.series.back().damage, sheared.series.back().damage);
+  CHECK(loaded.settle_descent > 0.0);  // the upper body came down onto the sample
+  CHECK(loaded.series.back().damage == 0.0);
+  CHECK(sheared.series.back().damage > 0.01);
+}
+
 TEST_CASE("delassus run -scene wear writes its series and refuses bad options by name",
           "[wear][cli]") {
   const auto directory = delassus::testing::scratch_directory("wear_scene");
   const std::string output = (directory / "wear.h5").string();
-  const auto run =
-      delassus::testing::run_cli("run -scene wear -steps 5 -wear_figures 0 -output " + output);
+  const auto run = delassus::testing::run_cli(
+      "run -scene wear -steps 5 -wear_settle_steps 20 -wear_figures 0 -output " + output);
   INFO(run.output);
   REQUIRE(run.status == 0);
   CHECK_THAT(run.output, Catch::Contains("wear: ") && Catch::Contains("bonds at t = 0"));

@@ -29,7 +29,7 @@ def main():
         command = command.decode() if isinstance(command, bytes) else str(command)
     time = scene["time"]
 
-    figure, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7.5), sharex=True)
     top.plot(time, scene["damage"], "k-", lw=2, label="global 1 − β (eq. 8)")
     top.plot(time, scene["damage_matrix"], label="matrix–matrix")
     top.plot(time, scene["damage_interface"], label="matrix–inclusion")
@@ -37,10 +37,19 @@ def main():
     top.set_ylabel("damage 1 − β")
     top.legend(loc="upper left")
     twin = top.twinx()
-    twin.plot(time, scene["third_body"], "C7:", label="third-body discs")
-    twin.set_ylabel("third-body discs", color="C7")
-    bottom.plot(time, scene["friction"], "C3-", lw=1)
-    bottom.set_ylabel("friction μ = |R_x| / |R_y| (eq. 9)")
+    if "third_body_thickness" in scene:
+        twin.plot(time, scene["third_body_thickness"], "C7:", label="third-body layer")
+        twin.set_ylabel("third-body layer, equivalent thickness (µm)", color="C7")
+    else:
+        twin.plot(time, scene["third_body"], "C7:", label="third-body discs")
+        twin.set_ylabel("third-body discs", color="C7")
+    bottom.plot(time, scene["friction"], "C3-", lw=1, label="μ = |R_x| / |R_y| (eq. 9)")
+    for key, style, label in [("first_body_qp", "C0-", "q/p first body (eq. 10)"),
+                              ("third_body_qp", "C2-", "q/p third body")]:
+        if key in scene:
+            bottom.plot(time, scene[key], style, lw=0.8, alpha=0.8, label=label)
+    bottom.set_ylabel("friction μ, q/p")
+    bottom.legend(loc="upper right", fontsize=8)
     bottom.set_xlabel("time (µs)")
     figure.suptitle("wear run: " + command[:110], fontsize=8)
     figure.tight_layout()
@@ -51,6 +60,13 @@ def main():
     phases = snapshot["contactor_phases"]
     adhesion = scene["particle_adhesion"]
     sample = np.flatnonzero(phases <= 1)
+    # Positions are unwrapped (periodic x): wrap them into one period, that of the upper body's
+    # row of touching discs (phase 2), 2 r per disc.
+    upper = np.flatnonzero(phases == 2)
+    if len(upper) > 0:
+        period = 2.0 * radii[upper].sum()
+        centres = centres.copy()
+        centres[:, 0] = np.mod(centres[:, 0], period)
     figure, axis = plt.subplots(figsize=(10, 5.5))
     discs = [Circle(centres[c], radii[c]) for c in sample]
     collection = PatchCollection(discs, cmap="viridis", edgecolor="none")

@@ -66,18 +66,43 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
   const double critical = result.analytic_peak_opening;
   const double h = parameters.stepping.time_step;
   const int max_steps = parameters.stepping.steps > 0 ? parameters.stepping.steps : 10000000;
-  bool unloading = false;
+  // On the floor n = e_y, t = (−n_y, n_x) = −e_x: the shear jump along +x is −δ_t.
+  const auto jump_of = [&](const PersistentContact& contact) -> Eigen::Vector2d {
+    return {stepper.current_gap(contact.key), -contact.bond.tangential_jump};
+  };
+  const auto traction_of = [&](const PersistentContact& contact) -> Eigen::Vector2d {
+    return {-contact.impulse.x() / (h * result.area), contact.impulse.y() / (h * result.area)};
+  };
+  // A stepper restored by the observer (delassus run -restart) carries on from its step: the
+  // path's direction says whether it is unloading, its bond what the last step ended at.
+  bool unloading = stepper.state().imposed[0].head<2>().dot(direction) < 0.0;
   Eigen::Vector2d previous_jump = Eigen::Vector2d::Zero(),
                   previous_traction = Eigen::Vector2d::Zero();
-  for (int step = 0; step < max_steps; ++step) {
+  if (stepper.steps() > 0 && stepper.contact_set().size() > 0) {
+    previous_jump = jump_of(stepper.contact_set().contacts()[0]);
+    previous_traction = traction_of(stepper.contact_set().contacts()[0]);
+  }
+  for (int step = stepper.steps(); step < max_steps; ++step) {
+    // Back along the path to the floor once the last step's opening reached unload_at: decided
+    // here rather than at the end of that step, so that a run restored from that step's
+    // checkpoint (taken by the observer) reverses too.
+    if (parameters.unload_at > 0.0 && !unloading &&
+        previous_jump.norm() >= parameters.unload_at * critical) {
+      unloading = true;
+      stepper.state().imposed[0].head<2>() *= -1.0;
+      stepper.state().velocities[0].head<2>() *= -1.0;
+    }
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
-    observer.step(stepper, record);
     const PersistentContact& contact = stepper.contact_set().contacts()[0];
-    // On the floor n = e_y, t = (−n_y, n_x) = −e_x: the shear jump along +x is −δ_t.
-    const Eigen::Vector2d jump(stepper.current_gap(contact.key), -contact.bond.tangential_jump);
-    const Eigen::Vector2d traction(-contact.impulse.x() / (h * result.area),
-                                   contact.impulse.y() / (h * result.area));
+    const Eigen::Vector2d jump = jump_of(contact);
+    const Eigen::Vector2d traction = traction_of(contact);
+    observer.step(stepper, record,
+                  {{"opening", jump.x()},
+                   {"shear", jump.y()},
+                   {"traction_normal", traction.x()},
+                   {"traction_shear", traction.y()},
+                   {"adhesion", contact.bond.adhesion}});
     result.opening.push_back(jump.x());
     result.shear.push_back(jump.y());
     result.traction_normal.push_back(traction.x());
@@ -100,11 +125,6 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
     if (record.broken > 0) {
       result.broken = true;
       break;
-    }
-    if (parameters.unload_at > 0.0 && !unloading && separation >= parameters.unload_at * critical) {
-      unloading = true;  // back along the path to the floor
-      stepper.state().imposed[0].head<2>() *= -1.0;
-      stepper.state().velocities[0].head<2>() *= -1.0;
     }
     // Back near the floor: stop before the driven disc would be pushed into it (two immobile
     // bodies: Signorini could not stop it).

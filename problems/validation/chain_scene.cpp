@@ -35,7 +35,7 @@ ChainResult run_chain_scene(const ChainParameters& parameters, ContactSolver& so
   ChainResult result;
   result.analytic_velocity = speed / bodies;
   result.momentum_before = linear_momentum(stepper.state()).x();
-  for (int step = 0; step < parameters.stepping.steps; ++step) {
+  for (int step = stepper.steps(); step < parameters.stepping.steps; ++step) {
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
     observer.step(stepper, record);

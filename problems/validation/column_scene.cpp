@@ -32,7 +32,7 @@ ColumnResult run_column_scene(const ColumnParameters& parameters, ContactSolver&
 
   ColumnResult result;
   result.column_weight = n * weight;
-  for (int step = 0; step < parameters.stepping.steps; ++step) {
+  for (int step = stepper.steps(); step < parameters.stepping.steps; ++step) {
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
     observer.step(stepper, record);

@@ -37,7 +37,7 @@ DropResult run_drop_scene(const DropParameters& parameters, ContactSolver& solve
   result.analytic_impact_time = std::sqrt(2.0 * parameters.height / g);
   result.weight = disc.mass * g;
   bool impacted = false;
-  for (int step = 0; step < parameters.stepping.steps; ++step) {
+  for (int step = stepper.steps(); step < parameters.stepping.steps; ++step) {
     const double velocity_before = stepper.state().velocities[0][1];
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);

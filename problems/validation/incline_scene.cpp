@@ -45,7 +45,7 @@ InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolv
     result.analytic_acceleration = g * (std::sin(alpha) - mu * std::cos(alpha));
     result.analytic_angular_acceleration = 2.0 * mu * g * std::cos(alpha) / radius;
   }
-  for (int step = 0; step < parameters.stepping.steps; ++step) {
+  for (int step = stepper.steps(); step < parameters.stepping.steps; ++step) {
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
     observer.step(stepper, record);

@@ -74,7 +74,7 @@ PackingSceneResult run_packing_scene(const PackingSceneParameters& parameters,
   result.wall_force = parameters.force;
   const double h = parameters.stepping.time_step;
   std::vector<DiscVector> previous_velocities;
-  for (int step = 0; step < parameters.stepping.steps; ++step) {
+  for (int step = stepper.steps(); step < parameters.stepping.steps; ++step) {
     previous_velocities = stepper.state().velocities;
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);

@@ -12,6 +12,8 @@
 #include "solvers/contact_solver.hpp"
 
 #include <functional>
+#include <initializer_list>
+#include <span>
 #include <vector>
 
 namespace delassus {
@@ -23,17 +25,32 @@ struct SceneStepping {
   double theta = 0.5;
 };
 
+// One of a scene's own measures of a step (the bond scene's opening, the wear scene's damage):
+// the run command appends it to /scene/<name> of -output (problems/run_output.hpp).
+struct SceneMeasure {
+  const char* name;
+  double value;
+};
+
 // What a caller sees of a running scene: the stepper before the first step (which it may
-// configure, e.g. with a failure handler) and after each step (the run command writes output
-// files and problem dumps from here, tests keep the records).
+// configure, e.g. with a failure handler, or restore from a checkpoint: a scene runs its loop
+// from stepper.steps(), not from 0) and after each step (the run command writes output files,
+// checkpoints and problem dumps from here, tests keep the records).
+// A scene hands its measures of a step to step() with the record, the same names in the same
+// order at every step: `measured` sees them before `stepped`, so whatever `stepped` writes (a
+// checkpoint of the output) holds the whole step.
 struct SceneObserver {
   std::function<void(MoreauJeanStepper&)> started;
   std::function<void(const MoreauJeanStepper&, const StepRecord&)> stepped;
+  std::function<void(std::span<const SceneMeasure>)> measured;
 
   void start(MoreauJeanStepper& stepper) const {
     if (started) started(stepper);
   }
-  void step(const MoreauJeanStepper& stepper, const StepRecord& record) const {
+  void step(const MoreauJeanStepper& stepper, const StepRecord& record,
+            std::initializer_list<SceneMeasure> measures = {}) const {
+    if (measured && measures.size() > 0)
+      measured(std::span<const SceneMeasure>(measures.begin(), measures.size()));
     if (stepped) stepped(stepper, record);
   }
 };
@@ -231,7 +248,9 @@ struct BondSceneResult {
   double analytic_energy = 0.0;          // w (1 − β_cut / 2): the work up to the cut-off
   double max_softening_deviation = 0.0;  // max relative |traction − w²/(C|δ|³)| past 1.5 δ_c
   bool broken = false;
-  std::vector<double> opening, shear, traction_normal, traction_shear, adhesion;  // per step
+  // Per step of this run (from the restart step on after -restart); also handed to the
+  // observer as SceneMeasures of the same names.
+  std::vector<double> opening, shear, traction_normal, traction_shear, adhesion;
   RunTotals totals;
 };
 

@@ -19,8 +19,11 @@ PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters
       {"-wear_depth", "wear: out-of-plane depth t, um", &wear->depth},
       {"-wear_inclusion_fraction", "wear: area fraction of inclusions", &wear->inclusion_fraction},
       {"-wear_inclusion_width", "wear: width of an inclusion band, um", &wear->inclusion_width},
-      {"-wear_force", "wear: normal force F on the upper body, uN (1e6 uN = 1 N)", &wear->force},
+      {"-wear_pressure", "wear: normal pressure P, MPa (F = P L t on the upper body)",
+       &wear->pressure},
       {"-wear_speed", "wear: sliding velocity V of the lower body, m/s", &wear->speed},
+      {"-wear_speed_ramp", "wear: V is reached linearly over this time, us (0: at once)",
+       &wear->speed_ramp},
       {"-wear_matrix_stiffness", "wear: CZM C matrix-matrix, MPa/um", &wear->matrix_stiffness},
       {"-wear_inclusion_stiffness", "wear: CZM C inclusion-inclusion, MPa/um",
        &wear->inclusion_stiffness},
@@ -42,6 +45,11 @@ PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters
                        &wear->geometry));
   PetscCall(
       int_option(PetscOptionsObject, "-wear_seed", "wear: seed of the deposition", &wear->seed));
+  PetscCall(int_option(PetscOptionsObject, "-wear_settle_steps",
+                       "wear: steps of compaction under F before bonding (0: bond as deposited)",
+                       &wear->settle_steps));
+  PetscCall(real_option(PetscOptionsObject, "-wear_settle_dt",
+                        "wear: time step of the compaction, us", &wear->settle_time_step));
   PetscFunctionReturn(0);
 }
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -33,7 +34,7 @@ void check(const WearParameters& p) {
                  "-wear_inclusion_fraction", p.inclusion_fraction, "in [0, 0.5)");
   scene::require(positive(p.inclusion_width) && p.inclusion_width < p.length,
                  "-wear_inclusion_width", p.inclusion_width, "positive and below L");
-  scene::require(positive(p.force), "-wear_force", p.force, "positive (µN)");
+  scene::require(positive(p.pressure), "-wear_pressure", p.pressure, "positive (MPa)");
   scene::require(positive(p.speed), "-wear_speed", p.speed, "positive (m/s)");
   for (const auto& [value, name] :
        {std::pair{p.matrix_stiffness, "-wear_matrix_stiffness"},
@@ -50,6 +51,10 @@ void check(const WearParameters& p) {
   scene::require(non_negative(p.bonding_distance), "-wear_bonding_distance", p.bonding_distance,
                  ">= 0 (µm)");
   scene::require(p.seed >= 0, "-wear_seed", p.seed, ">= 0");
+  scene::require(non_negative(p.speed_ramp), "-wear_speed_ramp", p.speed_ramp, ">= 0 (µs)");
+  scene::require(p.settle_steps >= 0, "-wear_settle_steps", p.settle_steps, ">= 0");
+  scene::require(positive(p.settle_time_step), "-wear_settle_dt", p.settle_time_step,
+                 "positive and finite (µs)");
 }
 
 // Inclusion bands (x from, x to, length from y = 0) for a geometry.
@@ -91,6 +96,15 @@ void add_rough_row(BodyState& state, double period, double radius_hint, double y
   const std::size_t first = state.contactors.size();
   state.add_clump(parts, centres);
   for (std::size_t c = first; c < state.contactors.size(); ++c) state.contactors[c].phase = phase;
+}
+
+// q/p of the symmetric part of a 2D stress tensor (NaN when it carries no pressure).
+double deviatoric_ratio(const Eigen::Matrix2d& sum) {
+  const Eigen::Matrix2d sigma = 0.5 * (sum + sum.transpose());
+  const double centre = 0.5 * sigma.trace();
+  const double radius = std::hypot(0.5 * (sigma(0, 0) - sigma(1, 1)), sigma(0, 1));
+  // Compression is negative here (f ⊗ l with l towards the contact): p = −centre.
+  return -centre > 0.0 ? radius / -centre : std::numeric_limits<double>::quiet_NaN();
 }
 
 CohesiveZoneParameters bond_with(double stiffness, const WearParameters& p) {
@@ -151,7 +165,8 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
   const int upper = state.bodies();
   add_rough_row(state, period, p.mean_radius, top + p.mean_radius, p.density, p.depth, kUpperPhase);
   state.kinds[upper] = {DofKind::blocked, DofKind::imposed_force, DofKind::blocked};
-  state.imposed[upper] = DiscVector(0.0, -p.force, 0.0);
+  // F = P L t (MPa · µm² = µN): the load scales with the sample, the pressure is Table 1's.
+  state.imposed[upper] = DiscVector(0.0, -p.pressure * period * p.depth, 0.0);
 
   auto table = std::make_shared<InteractionTable>(4, p.depth);
   const std::optional<CohesiveContactParameters> debris =
@@ -177,16 +192,48 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
                 error.what());
   }
 
+  // Settling: the deposited bed is loose (solid fraction ≈ 0.75, every disc on two supports)
+  // and meets the first bodies at a few points only. Bonding it as deposited would bond a
+  // sample that the load then crushes dynamically (the upper body lands on a few discs). So,
+  // as one prepares a DEM sample: compact it under F between the first bodies, lower body at
+  // rest, no bonds and no friction (Signorini), until it carries the load; bond what then
+  // touches; start shearing from rest. Rigid contacts without springs allow a longer step here.
+  if (p.settle_steps > 0) {
+    state.imposed[lower] = DiscVector(0.0, 0.0, 0.0);
+    SceneStepping settling{p.settle_steps, p.settle_time_step, 1.0};
+    MoreauJeanOptions settle_options = scene::stepper_options(settling, 0.1 * p.mean_radius, 0.0);
+    settle_options.period = period;
+    MoreauJeanStepper settler(std::move(state), {}, settle_options);
+    // Its own solver, options prefixed by wear_settle_ (-wear_settle_cs_tol …): the compaction
+    // needs no accuracy of the shear's solves, and a rearranging unbonded bed is where NSGS is
+    // slow.
+    ContactSolver settle_solver;
+    settle_solver.set_options_prefix("wear_settle_");
+    settle_solver.set_tolerance(1e-5);
+    settle_solver.set_max_iterations(5000);
+    settle_solver.set_fallback_type("prox");
+    settle_solver.set_from_options();
+    for (int step = 0; step < p.settle_steps; ++step) {
+      const StepRecord record = settler.step(settle_solver);
+      result.settle_iterations += record.iterations;
+    }
+    state = settler.state();
+    for (const DiscVector& v : state.velocities)
+      result.settle_speed = std::max(result.settle_speed, std::hypot(v(0), v(1)));
+    for (DiscVector& v : state.velocities) v.setZero();
+    state.imposed[lower] = DiscVector(p.speed, 0.0, 0.0);
+    result.settle_descent = top + p.mean_radius - state.positions[upper].y();
+  }
+
   MoreauJeanOptions options = scene::stepper_options(p.stepping, 0.1 * p.mean_radius, 0.0);
   options.period = period;
   options.interactions = table;
   MoreauJeanStepper stepper(std::move(state), {}, options);
   result.bonds = stepper.create_bonds(p.bonding_distance);
-  observer.start(stepper);
-
   // Initial bonds of each sample disc (n_i⁰ of eq. 7), by contactor = body index of the discs.
   // And n⁰ per pair of sample phases (0 matrix–matrix, 1 matrix–inclusion, 2 inclusion–
-  // inclusion: the sum of the two phases). Broken bonds that leave the contact set still count.
+  // inclusion: the sum of the two phases). Broken bonds that leave the contact set still count;
+  // counted before the observer may restore a checkpoint, whose set has lost them.
   const BodyState& initial = stepper.state();
   const auto sample_pair = [&](const ContactKey& key) {
     const int phase_a = initial.contactors[key.a].phase, phase_b = initial.contactors[key.b].phase;
@@ -200,9 +247,15 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
       if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
       if (sample_pair(contact.key) >= 0) ++bonds_pair[sample_pair(contact.key)];
     }
+  observer.start(stepper);
   const double h = p.stepping.time_step;
   std::vector<double> adhesion_sum(result.discs);
-  for (int step = 0; step < p.stepping.steps; ++step) {
+  for (int step = stepper.steps(); step < p.stepping.steps; ++step) {
+    // V reached over -wear_speed_ramp: a sudden start sends a shear wave of strain V/c through
+    // the sample, which breaks brittle bonds (strain at peak traction √(w/C)/2R̄) far from the
+    // friction surface.
+    const double ramp = p.speed_ramp > 0.0 ? std::min(1.0, (step + 1) * h / p.speed_ramp) : 1.0;
+    stepper.state().imposed[lower] = DiscVector(ramp * p.speed, 0.0, 0.0);
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
     WearMeasures m;
@@ -235,12 +288,53 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
     for (int pair = 0; pair < 3; ++pair)
       *measures[pair] = bonds_pair[pair] > 0 ? 1.0 - beta_pair[pair] / bonds_pair[pair] : 0.0;
     m.friction = lower_force.y() != 0.0 ? std::abs(lower_force.x() / lower_force.y()) : 0.0;
+    std::vector<char> in_third_body(result.discs, 0);
     for (int k = 0; k < result.discs; ++k)
-      if (initial_bonds[k] > 0 && adhesion_sum[k] == 0.0) ++m.third_body;
+      if (initial_bonds[k] > 0 && adhesion_sum[k] == 0.0) {
+        in_third_body[k] = 1;
+        ++m.third_body;
+        const double radius = now.contactors[k].radius;
+        m.third_body_area += std::numbers::pi * radius * radius;
+      }
+    m.third_body_thickness = m.third_body_area / period;
+    // Eq. 10 summed over each set: on disc a the force f = (r_n n + r_t t)/h acts at
+    // l = −R_a n from its centre, on disc b −f at l = +R_b n (n points from b to a).
+    Eigen::Matrix2d first_sum = Eigen::Matrix2d::Zero(), third_sum = Eigen::Matrix2d::Zero();
+    for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+      const ContactKey& key = contacts[alpha].key;
+      const ContactKinematics& frame = stepper.kinematics()[alpha];
+      const Eigen::Vector2d force = (contacts[alpha].impulse.x() * frame.normal +
+                                     contacts[alpha].impulse.y() * frame.tangent) /
+                                    h;
+      const auto add = [&](int contactor, const Eigen::Vector2d& f, const Eigen::Vector2d& l) {
+        if (contactor >= result.discs) return;  // a first body's part
+        (in_third_body[contactor] ? third_sum : first_sum) += f * l.transpose();
+      };
+      add(key.a, force, -now.contactors[key.a].radius * frame.normal);
+      if (!key.against_wall) add(key.b, -force, now.contactors[key.b].radius * frame.normal);
+    }
+    m.first_body_qp = deviatoric_ratio(first_sum);
+    m.third_body_qp = deviatoric_ratio(third_sum);
+    for (const PersistentContact& contact : contacts)
+      if (contact.bond.bonded_at_start)
+        m.decohesion_energy += p.energy * contact.bond.area * (1.0 - contact.bond.adhesion);
     m.upper_height = now.positions[upper].y();
     result.series.push_back(m);
     result.contacts = record.contacts;
-    observer.step(stepper, record);
+    observer.step(stepper, record,
+                  {{"time", m.time},
+                   {"damage", m.damage},
+                   {"damage_matrix", m.damage_matrix},
+                   {"damage_interface", m.damage_interface},
+                   {"damage_inclusion", m.damage_inclusion},
+                   {"friction", m.friction},
+                   {"third_body", static_cast<double>(m.third_body)},
+                   {"third_body_area", m.third_body_area},
+                   {"third_body_thickness", m.third_body_thickness},
+                   {"upper_height", m.upper_height},
+                   {"first_body_qp", m.first_body_qp},
+                   {"third_body_qp", m.third_body_qp},
+                   {"decohesion_energy", m.decohesion_energy}});
   }
   for (int k = 0; k < result.discs; ++k)
     result.particle_adhesion.push_back(initial_bonds[k] > 0 ? adhesion_sum[k] / initial_bonds[k]

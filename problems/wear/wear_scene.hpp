@@ -40,29 +40,32 @@ inline constexpr int kUpperPhase = 2;
 inline constexpr int kLowerPhase = 3;
 
 struct WearParameters {
-  SceneStepping stepping{400, 1e-4, 0.5};  // h = 1e-4 µs = 1e-10 s, the paper's
-  double length = 20.0;                    // -wear_length: L, µm (paper: 100)
-  double height = 10.0;                    // -wear_height: H, µm (paper: 50)
-  double mean_radius = 0.375;              // -wear_radius: R̄, µm
-  double polydispersity = 0.2;             // -wear_polydispersity: p
-  double density = 2.5e-3;                 // -wear_density: ng/µm³ (2500 kg/m³)
-  double depth = 1000.0;                   // -wear_depth: t, µm (1 mm)
-  int geometry = 1;                        // -wear_geometry: 0 homogeneous, 1, 2, 3
-  double inclusion_fraction = 0.1;         // -wear_inclusion_fraction
-  double inclusion_width = 1.5;            // -wear_inclusion_width: µm (4 R̄)
-  double force = 2e5;                      // -wear_force: F on the upper body, µN (10 MPa · L t)
-  double speed = 1.0;                      // -wear_speed: V of the lower body, µm/µs = m/s
-  double matrix_stiffness = 1e5;           // -wear_matrix_stiffness: C of matrix–matrix, MPa/µm
-  double inclusion_stiffness = 1e7;        // -wear_inclusion_stiffness: inclusion–inclusion
-  double interface_stiffness = 1e5;        // -wear_interface_stiffness: matrix–inclusion
-  double upper_stiffness = 1e7;            // -wear_upper_stiffness: sample–upper body
-  double energy = 1e-2;                    // -wear_energy: w, J/m²
-  double cutoff = 1e-3;                    // -wear_cutoff: β below it breaks
-  double cohesion = 0.0;                   // -wear_cohesion: γ between debris, µN
-  double lower_cohesion = 0.0;             // -wear_lower_cohesion: γ sample–lower body, µN
-  double cohesion_distance = 0.05;         // -wear_cohesion_distance: d_w, µm
-  double bonding_distance = 0.02;          // -wear_bonding_distance: bond pairs closer, µm
-  int seed = 1;                            // -wear_seed
+  SceneStepping stepping{1500, 1e-4, 0.5};  // h = 1e-4 µs = 1e-10 s, the paper's
+  double length = 20.0;                     // -wear_length: L, µm (paper: 100)
+  double height = 10.0;                     // -wear_height: H, µm (paper: 50)
+  double mean_radius = 0.375;               // -wear_radius: R̄, µm
+  double polydispersity = 0.2;              // -wear_polydispersity: p
+  double density = 2.5e-3;                  // -wear_density: ng/µm³ (2500 kg/m³)
+  double depth = 1000.0;                    // -wear_depth: t, µm (1 mm)
+  int geometry = 1;                         // -wear_geometry: 0 homogeneous, 1, 2, 3
+  double inclusion_fraction = 0.1;          // -wear_inclusion_fraction
+  double inclusion_width = 1.5;             // -wear_inclusion_width: µm (4 R̄)
+  double pressure = 10.0;                   // -wear_pressure: P, MPa; F = P L t on the upper body
+  double speed = 1.0;                       // -wear_speed: V of the lower body, µm/µs = m/s
+  double speed_ramp = 0.02;          // -wear_speed_ramp: V reached linearly in this time, µs
+  double matrix_stiffness = 1e5;     // -wear_matrix_stiffness: C of matrix–matrix, MPa/µm
+  double inclusion_stiffness = 1e7;  // -wear_inclusion_stiffness: inclusion–inclusion
+  double interface_stiffness = 1e5;  // -wear_interface_stiffness: matrix–inclusion
+  double upper_stiffness = 1e7;      // -wear_upper_stiffness: sample–upper body
+  double energy = 1e-2;              // -wear_energy: w, J/m²
+  double cutoff = 1e-3;              // -wear_cutoff: β below it breaks
+  double cohesion = 0.0;             // -wear_cohesion: γ between debris, µN
+  double lower_cohesion = 0.0;       // -wear_lower_cohesion: γ sample–lower body, µN
+  double cohesion_distance = 0.05;   // -wear_cohesion_distance: d_w, µm
+  double bonding_distance = 0.02;    // -wear_bonding_distance: bond pairs closer, µm
+  int seed = 1;                      // -wear_seed
+  int settle_steps = 150;            // -wear_settle_steps: compaction under F before bonding
+  double settle_time_step = 1e-3;    // -wear_settle_dt: its time step, µs
 };
 
 // The measures of one step (paper §2.4).
@@ -70,9 +73,16 @@ struct WearMeasures {
   double time = 0.0;    // µs
   double damage = 0.0;  // 1 − β, β = Σ β_α / n⁰ over the bonds created at t = 0 (eq. 8)
   double damage_matrix = 0.0, damage_interface = 0.0, damage_inclusion = 0.0;  // per pair
-  double friction = 0.0;      // μ = |Σ R_x| / |Σ R_y| on the lower body (eq. 9)
-  int third_body = 0;         // sample discs with all their initial bonds broken (β_i = 0)
-  double upper_height = 0.0;  // of the upper body's centre, µm
+  double friction = 0.0;              // μ = |Σ R_x| / |Σ R_y| on the lower body (eq. 9)
+  int third_body = 0;                 // sample discs with all their initial bonds broken (β_i = 0)
+  double third_body_area = 0.0;       // Σ π R² of those discs, µm²
+  double third_body_thickness = 0.0;  // that area over L: the layer's equivalent thickness, µm
+  double upper_height = 0.0;          // of the upper body's centre, µm
+  // q/p of the granular stress tensor (eq. 10, σ = Σ f ⊗ l over the set's discs, symmetrised;
+  // p = (σ₁ + σ₂)/2, q = |σ₁ − σ₂|/2 in 2D) of the first body (sample discs with β_i > 0) and of
+  // the third body (β_i = 0); NaN while the set carries no force.
+  double first_body_qp = 0.0, third_body_qp = 0.0;
+  double decohesion_energy = 0.0;  // Σ w S (1 − β) over the initial bonds, pJ (b = 0)
 };
 
 struct WearResult {
@@ -82,6 +92,10 @@ struct WearResult {
   // disc that had none), in the order of the discs (contactors 0 .. discs − 1).
   std::vector<double> particle_adhesion;
   RunTotals totals;
+  // The settling before bonding: solver iterations, the largest disc speed at its end (m/s,
+  // then set to 0), and how far the upper body went down (µm).
+  long settle_iterations = 0;
+  double settle_speed = 0.0, settle_descent = 0.0;
 };
 
 // Builds the scene, bonds it, runs it. Throws Error naming the option of a parameter out of

@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""The scaled three-geometry study of issue 6 (paper section 3.2, Figs. 8-11): runs the wear case
+for geometries 1 (mixed), 2 (short) and 3 (long inclusions) with the options of
+problems/wear/paper/fig08-11-geometry-G.opts except the size and duration (given here, scaled
+down), then prints the numbers behind each of the paper's findings and whether it holds:
+
+  1. damage(G2) < damage(G1) < damage(G3) at the end, damage = 1 - beta (eq. 8; the paper's
+     "beta_G2 < beta_G1 < beta_G3" is written with its beta read as damage, section 3.2);
+  2. damage reaches a plateau: its growth over the last quarter is small next to the first half's;
+  3. matrix-matrix bonds break most and inclusion-inclusion bonds least;
+  4. the steady friction (mean mu over the last quarter) is the same for the three geometries;
+  5. mu starts near the first-body q/p and ends near the third-body q/p.
+
+    tools/wear_geometry_study.py [--delassus build/delassus] [--out DIR] [-- extra run options]
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # P stays 10 MPa: F = P L t
+
+
+def run(delassus, geometry, out, extra):
+    path = os.path.join(out, f"geometry-{geometry}.h5")
+    options_file = os.path.join(os.path.dirname(__file__), "..", "problems", "wear", "paper",
+                                f"fig08-11-geometry-{geometry}.opts")
+    command = [delassus, "run", "-scene", "wear", "-options_file", options_file] + SCALED + \
+        extra + ["-output", path]
+    print("$", " ".join(command), flush=True)
+    done = subprocess.run(command, capture_output=True, text=True)
+    summary = [line for line in done.stdout.splitlines() if not line.startswith("  step")]
+    print("\n".join(summary), flush=True)
+    if done.returncode != 0:
+        sys.exit(f"run failed ({done.returncode}): {done.stderr}")
+    with h5py.File(path) as f:
+        return {key: f["scene"][key][:] for key in f["scene"]}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--delassus", default="build/delassus")
+    parser.add_argument("--out", default="wear-study")
+    parser.add_argument("extra", nargs="*")
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    series = {g: run(args.delassus, g, args.out, args.extra) for g in (1, 2, 3)}
+
+    print("\ngeometry  damage  mm      mi      ii      growth(1st half)  growth(last qtr)  "
+          "mu(last qtr)  mu(first 10%)  qp1(first 10%)  qp3(last qtr)  third-body um")
+    final = {}
+    for g, s in series.items():
+        n = len(s["damage"])
+        half, quarter, tenth = n // 2, 3 * n // 4, max(1, n // 10)
+        final[g] = s["damage"][-1]
+        mu_end = np.nanmean(s["friction"][quarter:])
+        print(f"G{g}        {s['damage'][-1]:.4f}  {s['damage_matrix'][-1]:.4f}  "
+              f"{s['damage_interface'][-1]:.4f}  {s['damage_inclusion'][-1]:.4f}  "
+              f"{s['damage'][half] - s['damage'][0]:.4f}            "
+              f"{s['damage'][-1] - s['damage'][quarter]:.4f}            {mu_end:.4f}        "
+              f"{np.nanmean(s['friction'][:tenth]):.4f}         "
+              f"{np.nanmean(s['first_body_qp'][:tenth]):.4f}          "
+              f"{np.nanmean(s['third_body_qp'][quarter:]) if np.any(np.isfinite(s['third_body_qp'][quarter:])) else float('nan'):.4f}         "
+              f"{s['third_body_thickness'][-1]:.4f}")
+    checks = []
+    checks.append(("1. damage G2 < G1 < G3 at the end", final[2] < final[1] < final[3]))
+    plateau = all(s["damage"][-1] - s["damage"][3 * len(s["damage"]) // 4] <
+                  0.25 * (s["damage"][len(s["damage"]) // 2] - s["damage"][0]) for s in series.values())
+    checks.append(("2. plateau: last-quarter growth < 1/4 of the first half's, every geometry", plateau))
+    order = all(s["damage_matrix"][-1] > s["damage_inclusion"][-1] and
+                s["damage_interface"][-1] > s["damage_inclusion"][-1] and
+                s["damage_matrix"][-1] >= s["damage_interface"][-1] for s in series.values())
+    checks.append(("3. matrix-matrix >= matrix-inclusion > inclusion-inclusion, every geometry", order))
+    mus = [np.nanmean(s["friction"][3 * len(s["friction"]) // 4:]) for s in series.values()]
+    checks.append((f"4. steady mu equal within 20 % (spread {(max(mus) - min(mus)) / np.mean(mus):.2f})",
+                   (max(mus) - min(mus)) / np.mean(mus) < 0.2))
+    close = []
+    for s in series.values():
+        n = len(s["friction"])
+        start = abs(np.nanmean(s["friction"][: max(1, n // 10)]) - np.nanmean(s["first_body_qp"][: max(1, n // 10)]))
+        tail = s["third_body_qp"][3 * n // 4:]
+        end = abs(np.nanmean(s["friction"][3 * n // 4:]) - np.nanmean(tail)) if np.any(np.isfinite(tail)) else np.inf
+        close.append(start < 0.05 and end < 0.05)
+    checks.append(("5. mu near first-body q/p at the start and third-body q/p at the end (0.05)", all(close)))
+    print()
+    for text, ok in checks:
+        print(("holds     " if ok else "DOES NOT  ") + text)
+
+
+if __name__ == "__main__":
+    main()
