@@ -2,8 +2,21 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 file(GLOB DELASSUS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The Siconos peer's test (perf/siconos_peer.hpp) only where perf/ builds the peer: the same
+# finds as perf/CMakeLists.txt (cached, so both agree); delassus_siconos_peer is defined there.
+find_library(SICONOS_NUMERICS_LIBRARY siconos_numerics)
+find_path(SICONOS_NUMERICS_INCLUDE_DIR FrictionContactProblem.h PATH_SUFFIXES siconos/numerics)
+find_path(SICONOS_CONFIG_INCLUDE_DIR SiconosConfig.h PATH_SUFFIXES siconos)
+if(SICONOS_NUMERICS_LIBRARY AND SICONOS_NUMERICS_INCLUDE_DIR AND SICONOS_CONFIG_INCLUDE_DIR)
+  set(DELASSUS_TEST_SICONOS_PEER ON)
+else()
+  list(FILTER DELASSUS_TEST_SOURCES EXCLUDE REGEX ".*/test_siconos_peer\\.cpp$")
+endif()
 add_executable(delassus_tests test_main.cpp ${DELASSUS_TEST_SOURCES})
 target_link_libraries(delassus_tests PRIVATE delassus_problems Catch2::Catch2 delassus_warnings)
+if(DELASSUS_TEST_SICONOS_PEER)
+  target_link_libraries(delassus_tests PRIVATE delassus_siconos_peer)
+endif()
 # Tests find ../shared/data relative to the source tree and the CLI next to themselves.
 target_compile_definitions(delassus_tests PRIVATE
   DELASSUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
