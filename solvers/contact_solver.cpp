@@ -34,6 +34,27 @@ std::string format_value(double value) {
   return text.str();
 }
 
+// Runs the option queries of `read` inside one PetscOptionsBegin/End block. A PetscCall in
+// the block that fails (a bad value: -cs_tol abc) returns before PetscOptionsEnd, which is what
+// frees the block's copies of its title and prefix (32 bytes per refused value, found by the
+// options fuzzer); so the queries run in `read` and the block is closed whether or not they
+// failed, and only then is their error passed on.
+template <class Read>
+PetscErrorCode read_options_block(const std::string& prefix, const char* title, Read&& read) {
+  PetscFunctionBeginUser;
+  PetscErrorCode read_error = 0;
+  PetscOptionsBegin(PETSC_COMM_WORLD, prefix.empty() ? nullptr : prefix.c_str(), title,
+                    "ContactSolver");
+  read_error = read(PetscOptionsObject);
+  if (read_error != 0) {
+    PetscCall(PetscOptionsEnd_Private(PetscOptionsObject));
+    break;  // out of the block's loop, already closed
+  }
+  PetscOptionsEnd();
+  PetscCall(read_error);
+  PetscFunctionReturn(0);
+}
+
 }  // namespace
 
 ContactSolver::ContactSolver() : strategy_(create_strategy(type_)) {
@@ -101,31 +122,33 @@ PetscErrorCode ContactSolver::read_options(bool* list_all_strategies) {
     types_list += std::string(types_list.empty() ? "" : ", ") + registration.type;
   const std::string type_help = "Contact solver strategy (one of: " + types_list + ")";
 
-  PetscOptionsBegin(PETSC_COMM_WORLD, prefix_.empty() ? nullptr : prefix_.c_str(),
-                    "Contact solver (cs) options", "ContactSolver");
-  PetscCall(PetscOptionsString("-cs_type", type_help.c_str(), "ContactSolver::set_type", type_name,
-                               type_name, sizeof type_name, &type_set));
-  PetscCall(PetscOptionsReal("-cs_tol", "Tolerance on the common error", "ContactSolver", tolerance,
-                             &tolerance, &flag));
-  PetscCall(PetscOptionsInt("-cs_max_it", "Maximum number of iterations", "ContactSolver",
-                            max_iterations, &max_iterations, &flag));
-  PetscCall(PetscOptionsReal("-cs_max_time", "Wall-clock budget of one solve, seconds",
-                             "ContactSolver", max_seconds, &max_seconds, &flag));
-  PetscCall(PetscOptionsBool("-cs_monitor", "Print the common error at each check", "ContactSolver",
-                             monitor, &monitor, &flag));
-  PetscCall(PetscOptionsBool("-cs_converged_reason", "Print why the solve stopped", "ContactSolver",
-                             reason, &reason, &flag));
-  PetscCall(PetscOptionsBool("-cs_view", "View the solver after each solve", "ContactSolver", view,
-                             &view, &flag));
-  PetscCall(PetscOptionsBool("-cs_initial_guess_nonzero",
-                             "Start from the given impulse (warm start) instead of zero",
-                             "ContactSolver", nonzero, &nonzero, &flag));
-  PetscCall(PetscOptionsString(
-      "-cs_fallback",
-      "Strategy that re-solves from the failed iterate of a failed solve (none: no fallback)",
-      "ContactSolver", fallback_name, fallback_name, sizeof fallback_name, &fallback_set));
-  *list_all_strategies = PetscOptionsObject->printhelp == PETSC_TRUE;
-  PetscOptionsEnd();
+  const auto read = [&](PetscOptionItems* PetscOptionsObject) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(PetscOptionsString("-cs_type", type_help.c_str(), "ContactSolver::set_type",
+                                 type_name, type_name, sizeof type_name, &type_set));
+    PetscCall(PetscOptionsReal("-cs_tol", "Tolerance on the common error", "ContactSolver",
+                               tolerance, &tolerance, &flag));
+    PetscCall(PetscOptionsInt("-cs_max_it", "Maximum number of iterations", "ContactSolver",
+                              max_iterations, &max_iterations, &flag));
+    PetscCall(PetscOptionsReal("-cs_max_time", "Wall-clock budget of one solve, seconds",
+                               "ContactSolver", max_seconds, &max_seconds, &flag));
+    PetscCall(PetscOptionsBool("-cs_monitor", "Print the common error at each check",
+                               "ContactSolver", monitor, &monitor, &flag));
+    PetscCall(PetscOptionsBool("-cs_converged_reason", "Print why the solve stopped",
+                               "ContactSolver", reason, &reason, &flag));
+    PetscCall(PetscOptionsBool("-cs_view", "View the solver after each solve", "ContactSolver",
+                               view, &view, &flag));
+    PetscCall(PetscOptionsBool("-cs_initial_guess_nonzero",
+                               "Start from the given impulse (warm start) instead of zero",
+                               "ContactSolver", nonzero, &nonzero, &flag));
+    PetscCall(PetscOptionsString(
+        "-cs_fallback",
+        "Strategy that re-solves from the failed iterate of a failed solve (none: no fallback)",
+        "ContactSolver", fallback_name, fallback_name, sizeof fallback_name, &fallback_set));
+    *list_all_strategies = PetscOptionsObject->printhelp == PETSC_TRUE;
+    PetscFunctionReturn(0);
+  };
+  PetscCall(read_options_block(prefix_, "Contact solver (cs) options", read));
 
   // Validated here, in C++, after the options block is closed.
   type_ = type_name;
@@ -154,14 +177,11 @@ void ContactSolver::set_from_options() {
 
   // The strategy's own options; with -help every registered strategy's, so all are listed.
   auto read_strategy = [this](SolverStrategy& strategy) -> PetscErrorCode {
-    PetscFunctionBeginUser;
     const std::string title =
         "Contact solver strategy " + std::string(strategy.type()) + " options";
-    PetscOptionsBegin(PETSC_COMM_WORLD, prefix_.empty() ? nullptr : prefix_.c_str(), title.c_str(),
-                      "ContactSolver");
-    PetscCall(strategy.set_from_options(PetscOptionsObject));
-    PetscOptionsEnd();
-    PetscFunctionReturn(0);
+    return read_options_block(prefix_, title.c_str(), [&](PetscOptionItems* PetscOptionsObject) {
+      return strategy.set_from_options(PetscOptionsObject);
+    });
   };
   DELASSUS_PETSC(read_strategy(*strategy_));
   strategy_->check_options();
@@ -254,9 +274,10 @@ SolveSummary ContactSolver::run(Vec iterate, const std::function<FinalError(Vec)
   if (zero_start) DELASSUS_PETSC(VecSet(iterate, 0.0));
   DELASSUS_PETSC(PetscLogEventBegin(log_events().solve, 0, 0, 0, 0));
   std::function<void(int, double)> monitor;
-  if (monitor_)
-    monitor = [](int iteration, double error) {
-      PetscPrintf(PETSC_COMM_WORLD, "%6d CS error %.6e\n", iteration, error);
+  if (monitor_ || monitor_callback_)
+    monitor = [this](int iteration, double error) {
+      if (monitor_) PetscPrintf(PETSC_COMM_WORLD, "%6d CS error %.6e\n", iteration, error);
+      if (monitor_callback_) monitor_callback_(iteration, error);
     };
   SolveContext context([&](Vec x) { return error_of(x).error; }, tolerance_, max_iterations_,
                        max_seconds_, monitor);

@@ -8,6 +8,7 @@
 
 #include "solvers/solver_strategy.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -33,6 +34,12 @@ class ContactSolver {
   void set_fallback_type(const std::string& type) { fallback_type_ = type; }
   void set_initial_guess_nonzero(bool nonzero) { initial_guess_nonzero_ = nonzero; }
   void set_monitor(bool monitor) { monitor_ = monitor; }
+  // Called with (iteration, error) at every measurement of the framework's error during a solve
+  // (where -cs_monitor prints; both may be on), e.g. to record an error history against time
+  // (perf/benchmark.cpp). An empty function removes it.
+  void set_monitor_callback(std::function<void(int iteration, double error)> callback) {
+    monitor_callback_ = std::move(callback);
+  }
   double tolerance() const { return tolerance_; }
   int max_iterations() const { return max_iterations_; }
   double max_time() const { return max_seconds_; }
@@ -74,6 +81,7 @@ class ContactSolver {
   int max_iterations_ = 10000;
   double max_seconds_ = 1e300;
   bool monitor_ = false;
+  std::function<void(int, double)> monitor_callback_;
   bool converged_reason_ = false;
   bool view_after_solve_ = false;
   bool initial_guess_nonzero_ = false;

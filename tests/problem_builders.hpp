@@ -118,4 +118,20 @@ inline ContactSolver dense_packing_solver() {
   return solver;
 }
 
+// The entries of a (small) PETSc matrix, for checks written with Eigen.
+inline Eigen::MatrixXd dense(Mat matrix) {
+  PetscInt rows = 0, columns = 0;
+  MatGetSize(matrix, &rows, &columns);
+  Eigen::MatrixXd result = Eigen::MatrixXd::Zero(rows, columns);
+  for (PetscInt i = 0; i < rows; ++i) {
+    PetscInt count = 0;
+    const PetscInt* index = nullptr;
+    const PetscScalar* values = nullptr;
+    MatGetRow(matrix, i, &count, &index, &values);
+    for (PetscInt k = 0; k < count; ++k) result(i, index[k]) = values[k];
+    MatRestoreRow(matrix, i, &count, &index, &values);
+  }
+  return result;
+}
+
 }  // namespace delassus::testing

@@ -8,6 +8,8 @@
 #include "problems/disc_packing.hpp"
 #include "solvers/error.hpp"
 
+#include "problem_builders.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -23,22 +25,9 @@ using namespace delassus;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-namespace {
+using delassus::testing::dense;
 
-Eigen::MatrixXd dense(Mat matrix) {
-  PetscInt rows = 0, columns = 0;
-  MatGetSize(matrix, &rows, &columns);
-  Eigen::MatrixXd result = Eigen::MatrixXd::Zero(rows, columns);
-  for (PetscInt i = 0; i < rows; ++i) {
-    PetscInt count = 0;
-    const PetscInt* index = nullptr;
-    const PetscScalar* values = nullptr;
-    MatGetRow(matrix, i, &count, &index, &values);
-    for (PetscInt k = 0; k < count; ++k) result(i, index[k]) = values[k];
-    MatRestoreRow(matrix, i, &count, &index, &values);
-  }
-  return result;
-}
+namespace {
 
 Eigen::VectorXd dense(Vec vector) {
   PetscInt length = 0;
