@@ -1,7 +1,7 @@
 // The `delassus` program: a PETSc application with subcommands.
 //   delassus solve -problem FILE [-solution OUT.hdf5] [solver options]
 //   delassus demo  [options]
-//   delassus run   -scene drop|incline|column|chain [options]
+//   delassus run   -scene drop|incline|column|chain|packing|bond|wear [options]
 // Errors print one line "delassus: error: …" and exit with status 1; a solve that does not
 // converge exits with status 2.
 
@@ -25,6 +25,24 @@ const char usage[] =
     "  demo  [-demo_discs N ...] [-cs_... options]\n"
     "        generate a 2D disc packing under load and compare solver strategies\n"
     "Every command takes PETSc options (-options_file FILE, -help, -log_view).\n";
+
+// A misspelt option (-cs_tolerance for -cs_tol) is never read, so it would go unnoticed; PETSc
+// knows which options nobody queried. Said at the end, not refused at the start: some options
+// are read only when their object is created (a SNES's at the first solve), so an early check
+// would refuse valid ones.
+void warn_of_unused_options() {
+  PetscInt count = 0;
+  char** names = nullptr;
+  char** values = nullptr;
+  if (PetscOptionsLeftGet(nullptr, &count, &names, &values) != 0) return;
+  std::fflush(stdout);  // after what the command printed
+  for (PetscInt k = 0; k < count; ++k)
+    std::fprintf(stderr,
+                 "delassus: warning: option -%s%s%s was given but never used (misspelt? "
+                 "-help lists the options)\n",
+                 names[k], values[k] ? " " : "", values[k] ? values[k] : "");
+  PetscOptionsLeftRestore(nullptr, &count, &names, &values);
+}
 
 }  // namespace
 
@@ -54,6 +72,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "delassus: error: %s\n", error.what());
     status = 1;
   }
+  // After an error the one line naming it is the whole answer: options it left unread are not news.
+  if (status != 1) warn_of_unused_options();
   PetscPopErrorHandler();
   PetscFinalize();
   return status;

@@ -314,6 +314,42 @@ TEST_CASE("the bond scene's measures continue across a restart with more steps",
   }
 }
 
+TEST_CASE("a wear run checkpointed mid-way and restarted writes the uninterrupted datasets",
+          "[checkpoint][wear]") {
+  // The wear scene rebuilds its sample from the options (deposition, settling), counts its
+  // initial bonds, then restores: damage, friction and q/p must continue bit for bit.
+  const auto directory = scratch_directory("checkpoint_wear");
+  const std::string wear =
+      "run -scene wear -wear_length 10 -wear_height 5 -wear_settle_steps 60 -wear_figures 0 ";
+  const std::string whole = (directory / "whole.h5").string();
+  REQUIRE(run_cli(wear + "-steps 120 -output " + whole).status == 0);
+  const std::string checkpoint = (directory / "wear.checkpoint.h5").string();
+  const CommandResult part = run_cli(wear + "-steps 60 -checkpoint_every 60 -checkpoint " +
+                                     checkpoint + " -output " + (directory / "first.h5").string());
+  INFO(part.output);
+  REQUIRE(part.status == 0);
+  const std::string continued = (directory / "continued.h5").string();
+  const CommandResult rest =
+      run_cli(wear + "-steps 120 -restart " + checkpoint + " -output " + continued);
+  INFO(rest.output);
+  REQUIRE(rest.status == 0);
+  // Every dataset of the uninterrupted run, the same bytes (the continued file also keeps the
+  // shorter run's last snapshot, 000060, which the whole run has no reason to write).
+  const std::vector<Dataset> b = datasets_of(continued);
+  int compared = 0;
+  for (const Dataset& expected : datasets_of(whole)) {
+    if (expected.name.rfind("steps/seconds_", 0) == 0 || expected.name == "steps/pattern_reused")
+      continue;
+    INFO(expected.name);
+    const auto found =
+        std::find_if(b.begin(), b.end(), [&](const Dataset& d) { return d.name == expected.name; });
+    REQUIRE(found != b.end());
+    CHECK(found->bytes == expected.bytes);
+    ++compared;
+  }
+  CHECK(compared > 20);
+}
+
 TEST_CASE("malformed checkpoints are refused with the file named", "[checkpoint]") {
   const auto directory = scratch_directory("checkpoint_bad");
   const std::string good = column_checkpoint(directory);

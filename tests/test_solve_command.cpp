@@ -191,3 +191,14 @@ TEST_CASE("solve with -help lists the options of every strategy", "[cli]") {
         "-cs_tao_tao_type"})
     CHECK_THAT(result.output, Catch::Contains(option));
 }
+
+TEST_CASE("a misspelt option is named in a warning; a used one is not", "[cli]") {
+  const fs::path problem = write_small_problem("unused_option.hdf5");
+  const CommandResult misspelt =
+      run_cli("solve -problem " + problem.string() + " -cs_tolerance 1e-3 -cs_tol 1e-9");
+  INFO(misspelt.output);
+  CHECK(misspelt.status == 0);
+  CHECK_THAT(misspelt.output,
+             Catch::Contains("warning: option -cs_tolerance 1e-3 was given but never used"));
+  CHECK_THAT(misspelt.output, !Catch::Contains("option -cs_tol 1e-9 was given"));
+}

@@ -35,14 +35,14 @@ stage_done() {
 stage "1/3 Release build and tests ($release_dir)"
 cmake -S . -B "$release_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$release_dir" -j"$jobs"
-ctest --test-dir "$release_dir" --output-on-failure
+ctest --test-dir "$release_dir" --output-on-failure -j"$jobs"
 stage_done
 
 stage "2/3 ASan+UBSan build and tests ($asan_dir)"
 cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELASSUS_SANITIZE=ON
 cmake --build "$asan_dir" -j"$jobs" --target delassus_tests delassus
 PETSC_OPTIONS="${PETSC_OPTIONS:-} -no_signal_handler" \
-  ctest --test-dir "$asan_dir" --output-on-failure
+  ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs"
 stage_done
 
 stage "3/3 libFuzzer targets, ${fuzz_seconds} s each ($fuzz_dir)"

@@ -22,7 +22,7 @@ import sys
 import h5py
 import numpy as np
 
-SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # P stays 10 MPa: F = P L t
+SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
 
 def run(delassus, geometry, out, extra):
@@ -71,21 +71,26 @@ def main():
     plateau = all(s["damage"][-1] - s["damage"][3 * len(s["damage"]) // 4] <
                   0.25 * (s["damage"][len(s["damage"]) // 2] - s["damage"][0]) for s in series.values())
     checks.append(("2. plateau: last-quarter growth < 1/4 of the first half's, every geometry", plateau))
-    order = all(s["damage_matrix"][-1] > s["damage_inclusion"][-1] and
-                s["damage_interface"][-1] > s["damage_inclusion"][-1] and
-                s["damage_matrix"][-1] >= s["damage_interface"][-1] for s in series.values())
-    checks.append(("3. matrix-matrix >= matrix-inclusion > inclusion-inclusion, every geometry", order))
+    least = all(s["damage_inclusion"][-1] < min(s["damage_matrix"][-1], s["damage_interface"][-1])
+                for s in series.values())
+    most = all(s["damage_matrix"][-1] >= s["damage_interface"][-1] for s in series.values())
+    checks.append(("3a. inclusion-inclusion bonds break least, every geometry", least))
+    checks.append(("3b. matrix-matrix bonds break most (>= matrix-inclusion), every geometry", most))
     mus = [np.nanmean(s["friction"][3 * len(s["friction"]) // 4:]) for s in series.values()]
     checks.append((f"4. steady mu equal within 20 % (spread {(max(mus) - min(mus)) / np.mean(mus):.2f})",
                    (max(mus) - min(mus)) / np.mean(mus) < 0.2))
-    close = []
+    starts, ends = [], []
     for s in series.values():
         n = len(s["friction"])
-        start = abs(np.nanmean(s["friction"][: max(1, n // 10)]) - np.nanmean(s["first_body_qp"][: max(1, n // 10)]))
+        starts.append(abs(np.nanmean(s["friction"][: max(1, n // 10)]) -
+                          np.nanmean(s["first_body_qp"][: max(1, n // 10)])))
         tail = s["third_body_qp"][3 * n // 4:]
-        end = abs(np.nanmean(s["friction"][3 * n // 4:]) - np.nanmean(tail)) if np.any(np.isfinite(tail)) else np.inf
-        close.append(start < 0.05 and end < 0.05)
-    checks.append(("5. mu near first-body q/p at the start and third-body q/p at the end (0.05)", all(close)))
+        ends.append(abs(np.nanmean(s["friction"][3 * n // 4:]) - np.nanmean(tail))
+                    if np.any(np.isfinite(tail)) else np.inf)
+    checks.append((f"5a. mu within 0.05 of the first-body q/p over the first tenth "
+                   f"(differences {', '.join(f'{d:.3f}' for d in starts)})", max(starts) < 0.05))
+    checks.append((f"5b. mu within 0.05 of the third-body q/p over the last quarter "
+                   f"(differences {', '.join(f'{d:.3f}' for d in ends)})", max(ends) < 0.05))
     print()
     for text, ok in checks:
         print(("holds     " if ok else "DOES NOT  ") + text)

@@ -15,7 +15,10 @@ PackingSceneResult run_packing_scene(const PackingSceneParameters& parameters,
                                      ContactSolver& solver, const SceneObserver& observer) {
   scene::check_stepping(parameters.stepping);
   const auto positive = [](double value) { return value > 0.0 && std::isfinite(value); };
-  scene::require(parameters.discs >= 2, "-packing_discs", parameters.discs, ">= 2");
+  // The bound keeps a typo (1e9) from an allocation failure deep in the deposition: 1e6 discs
+  // already take hours per step.
+  scene::require(parameters.discs >= 2 && parameters.discs <= 1000000, "-packing_discs",
+                 parameters.discs, "in [2, 1000000]");
   scene::require(positive(parameters.force), "-packing_force", parameters.force,
                  "positive and finite");
   scene::require(parameters.friction >= 0.0 && std::isfinite(parameters.friction),
