@@ -179,7 +179,9 @@ void ContactSolver::set_from_options() {
   auto read_strategy = [this](SolverStrategy& strategy) -> PetscErrorCode {
     const std::string title =
         "Contact solver strategy " + std::string(strategy.type()) + " options";
-    return read_options_block(prefix_, title.c_str(), [&](PetscOptionItems* PetscOptionsObject) {
+    // No block prefix: the strategy's option names already carry it (SolverStrategy::
+    // option_name: -<prefix>cs_<type>_…); a block prefix too would double it.
+    return read_options_block("", title.c_str(), [&](PetscOptionItems* PetscOptionsObject) {
       return strategy.set_from_options(PetscOptionsObject);
     });
   };

@@ -166,6 +166,13 @@ TEST_CASE("bad solver options are refused with the option, the value and the ran
     solver.set_options_prefix("fb_");
     REQUIRE_THROWS_WITH(solver.set_from_options(), Catch::Contains("-fb_cs_tol"));
   }
+  SECTION("an options prefix applies to the strategy's options once (-fb_cs_nsgs_omega)") {
+    ScopedOption option("-fb_cs_nsgs_omega", "7");
+    ContactSolver solver;
+    solver.set_options_prefix("fb_");
+    REQUIRE_THROWS_WITH(solver.set_from_options(),
+                        Catch::Contains("-fb_cs_nsgs_omega") && Catch::Contains("(0, 1]"));
+  }
 }
 
 TEST_CASE("NSGS solves the fclib test problems", "[solvers][fclib]") {
