@@ -31,6 +31,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -360,13 +361,19 @@ class RunRecorder {
     observer.measured = [this](std::span<const SceneMeasure> measures) {
       if (output_) output_->append_measures(measures);
     };
+    observer.contactor_field = [this](const char* name, std::span<const double> values) {
+      fields_[name].assign(values.begin(), values.end());
+    };
     observer.stepped = [this](const MoreauJeanStepper& stepper, const StepRecord& record) {
       report_progress(record);
       if (output_) {
         output_->append(record);
         const bool periodic = files_.output_every > 0 && record.step % files_.output_every == 0;
-        if (periodic || record.step == steps_)
+        if (periodic || record.step == steps_) {
           output_->snapshot(stepper.state(), record.step, record.time);
+          for (const auto& [name, values] : fields_)
+            output_->snapshot_field(record.step, name, values);
+        }
       }
       if (record.solved &&
           dumps_.write_if_wanted(record.step, *stepper.last_problem(), stepper.last_impulse()))
@@ -435,6 +442,7 @@ class RunRecorder {
   std::optional<Checkpoint> restart_;
   std::optional<StopSignals> signals_;
   std::unique_ptr<RunOutput> output_;
+  std::map<std::string, std::vector<double>> fields_;  // the latest per-contactor fields
   int dumped_ = 0;
   int first_step_ = 1;
   std::chrono::steady_clock::time_point started_, last_report_, last_checkpoint_;

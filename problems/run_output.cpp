@@ -1,5 +1,7 @@
 #include "problems/run_output.hpp"
 
+#include "problems/xdmf_sidecar.hpp"
+
 #include "solvers/atomic_write.hpp"
 #include "solvers/error.hpp"
 
@@ -331,6 +333,17 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
               phases.data());
 }
 
+void RunOutput::snapshot_field(int step, const std::string& name, std::span<const double> values) {
+  char group_name[32];
+  std::snprintf(group_name, sizeof group_name, "/snapshots/%06d", step);
+  if (H5Lexists(file_.get(), group_name, H5P_DEFAULT) <= 0) return;
+  const Hdf5Handle group = hdf5_group_handle(H5Gopen2(file_.get(), group_name, H5P_DEFAULT));
+  if (!group) fail(path_, std::string("group ") + group_name);
+  if (H5Lexists(group.get(), name.c_str(), H5P_DEFAULT) > 0) return;
+  write_array(path_, group.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.size(), 0,
+              values.data());
+}
+
 void RunOutput::append_measures(std::span<const SceneMeasure> measures) {
   if (measure_names_.empty()) {
     for (const SceneMeasure& measure : measures) measure_names_.emplace_back(measure.name);
@@ -397,9 +410,12 @@ void RunOutput::scene_series(const std::string& name, const std::vector<double>&
 void RunOutput::finish() {
   flush_rows();
   flush_measures();
+  const std::string sidecar = xdmf_sidecar_path(path_);
+  const std::string xdmf = xdmf_of_run(file_.get(), std::filesystem::path(path_).filename());
   if (file_.close() < 0) fail(path_, "closing the temporary file failed");
   finished_ = true;  // from here the temporary is gone either way
   rename_into_place(temporary_, path_, "run output");
+  write_text_atomically(sidecar, xdmf);
 }
 
 }  // namespace delassus

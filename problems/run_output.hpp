@@ -9,6 +9,8 @@
 //   /snapshots/NNNNNN  attributes step and time; datasets positions (bodies × 2, m), angles
 //                   (rad), velocities (bodies × 3: v_x, v_y, ω), contactor_centres
 //                   (contactors × 2, m), contactor_radii (m), contactor_bodies, contactor_phases
+//                   and a scene's per-contactor fields of that step (e.g. the wear scene's
+//                   contactor_adhesion, β_i; snapshot_field)
 //   /scene/<name>   a scene's own measures, one value per step (e.g. the bond scene's opening
 //                   and traction; SceneMeasure, appended like /steps), or a scene's whole series
 //                   written at the end (scene_series)
@@ -18,6 +20,8 @@
 // The file is written under a temporary name and renamed by finish(): until then `path` is
 // untouched, and a run that fails leaves no half file (the destructor removes the temporary).
 // Rows are buffered and written in blocks of kRowBlock, so the cost per step is a copy.
+// finish() also writes RUN.xdmf beside RUN.h5 (problems/xdmf_sidecar.hpp): the snapshots as a
+// time series of point clouds that ParaView opens.
 //
 // Checkpoints (problems/checkpoint.hpp) carry the output written so far: save_into copies the
 // groups of the file into a group of the checkpoint, and the constructor from such a group
@@ -57,6 +61,9 @@ class RunOutput {
 
   void append(const StepRecord& record);
   void snapshot(const BodyState& state, int step, double time);
+  // A per-contactor field (one value per contactor) into the snapshot of `step`, if that
+  // snapshot was taken and has no such field yet.
+  void snapshot_field(int step, const std::string& name, std::span<const double> values);
   // One step's measures of the scene, appended to /scene/<name> (the same names at every step).
   void append_measures(std::span<const SceneMeasure> measures);
   // A scene's own measure over the run, as /scene/<name> (1D doubles), replacing one there.

@@ -20,6 +20,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -222,4 +224,44 @@ TEST_CASE("two runs with the same options write identical datasets", "[run_files
     // Bitwise: compare the representations, so that even -0.0 vs 0.0 or NaN would show.
     CHECK(std::memcmp(first.data(), second.data(), first.size() * sizeof(double)) == 0);
   }
+}
+
+TEST_CASE("the XDMF sidecar names every snapshot and points at datasets of the run file",
+          "[run_files][xdmf]") {
+  const auto directory = scratch_directory("xdmf");
+  const std::string output = (directory / "wear.h5").string();
+  const CommandResult run = run_cli(
+      "run -scene wear -wear_length 10 -wear_height 5 -wear_settle_steps 20 -steps 20 "
+      "-output_every 10 -wear_figures 0 -output " +
+      output);
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  std::ifstream in(directory / "wear.xdmf");
+  REQUIRE(in);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Snapshots 0, 10, 20: three grids in time order, β_i (contactor_adhesion) from step 10 on.
+  const std::regex grid("<Grid Name=\"step (\\d{6})\"");
+  std::vector<std::string> steps;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), grid); it != std::sregex_iterator();
+       ++it)
+    steps.push_back((*it)[1]);
+  CHECK(steps == std::vector<std::string>{"000000", "000010", "000020"});
+  CHECK_THAT(xml, Contains("wear.h5:/snapshots/000020/contactor_adhesion"));
+  // Every data item names a dataset of the file with the stated first dimension.
+  const Hdf5Handle file = hdf5_file_handle(H5Fopen(output.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  REQUIRE(file);
+  const std::regex item("Dimensions=\"(\\d+)[^\"]*\"[^>]*>wear\\.h5:([^<]+)</DataItem>");
+  int items = 0;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator();
+       ++it, ++items) {
+    const std::string path = (*it)[2];
+    INFO(path);
+    const Hdf5Handle dataset = hdf5_dataset_handle(H5Dopen2(file.get(), path.c_str(), H5P_DEFAULT));
+    REQUIRE(dataset);
+    const Hdf5Handle space = hdf5_dataspace_handle(H5Dget_space(dataset.get()));
+    hsize_t extent[2] = {0, 0};
+    H5Sget_simple_extent_dims(space.get(), extent, nullptr);
+    CHECK(extent[0] == std::stoull((*it)[1]));
+  }
+  CHECK(items >= 3 * 4);  // centres, radii, bodies, phases per snapshot
 }

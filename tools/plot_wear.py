@@ -23,8 +23,16 @@ def main():
     path, prefix = sys.argv[1], sys.argv[2]
     with h5py.File(path) as f:
         scene = {key: f["scene"][key][:] for key in f["scene"]}
-        last = sorted(f["snapshots"])[-1]
-        snapshot = {key: f["snapshots"][last][key][:] for key in f["snapshots"][last]}
+        # Up to four snapshots carrying β_i (contactor_adhesion), evenly spread, the last
+        # included (the paper's Fig. 10); else the last snapshot with the final β_i.
+        names = sorted(f["snapshots"])
+        with_field = [n for n in names if "contactor_adhesion" in f["snapshots"][n]]
+        chosen = [with_field[round(k * (len(with_field) - 1) / 3)] for k in range(4)] \
+            if len(with_field) >= 4 else with_field or names[-1:]
+        snapshots = []
+        for name in dict.fromkeys(chosen):
+            group = f["snapshots"][name]
+            snapshots.append(({key: group[key][:] for key in group}, float(group.attrs["time"])))
         command = f["run"].attrs["command"]
         command = command.decode() if isinstance(command, bytes) else str(command)
     time = scene["time"]
@@ -55,36 +63,40 @@ def main():
     figure.tight_layout()
     figure.savefig(prefix + "-damage.png", dpi=110)
 
-    centres = snapshot["contactor_centres"]
-    radii = snapshot["contactor_radii"]
-    phases = snapshot["contactor_phases"]
-    adhesion = scene["particle_adhesion"]
-    sample = np.flatnonzero(phases <= 1)
-    # Positions are unwrapped (periodic x): wrap them into one period, that of the upper body's
-    # row of touching discs (phase 2), 2 r per disc.
-    upper = np.flatnonzero(phases == 2)
-    if len(upper) > 0:
-        period = 2.0 * radii[upper].sum()
-        centres = centres.copy()
-        centres[:, 0] = np.mod(centres[:, 0], period)
-    figure, axis = plt.subplots(figsize=(10, 5.5))
-    discs = [Circle(centres[c], radii[c]) for c in sample]
-    collection = PatchCollection(discs, cmap="viridis", edgecolor="none")
-    collection.set_array(adhesion[sample] if len(adhesion) == len(sample) else np.ones(len(sample)))
-    collection.set_clim(0.0, 1.0)
-    axis.add_collection(collection)
-    inclusions = [Circle(centres[c], 0.35 * radii[c]) for c in np.flatnonzero(phases == 1)]
-    axis.add_collection(PatchCollection(inclusions, facecolor="white", edgecolor="none", alpha=0.6))
-    bodies = [Circle(centres[c], radii[c]) for c in np.flatnonzero(phases >= 2)]
-    axis.add_collection(PatchCollection(bodies, facecolor="0.6", edgecolor="none"))
-    axis.set_aspect("equal")
-    axis.autoscale_view()
-    axis.set_xlabel("x (µm)")
-    axis.set_ylabel("y (µm)")
-    axis.set_title(f"adhesion β_i of each particle at t = {time[-1]:.4g} µs "
-                   "(white dots: inclusions; grey: first bodies)", fontsize=9)
-    figure.colorbar(collection, ax=axis, label="β_i (eq. 7)")
-    figure.tight_layout()
+    figure, axes = plt.subplots(len(snapshots), 1, figsize=(10, 4.5 * len(snapshots)),
+                                squeeze=False)
+    for axis, (snapshot, when) in zip(axes[:, 0], snapshots):
+        centres = snapshot["contactor_centres"].copy()
+        radii = snapshot["contactor_radii"]
+        phases = snapshot["contactor_phases"]
+        sample = np.flatnonzero(phases <= 1)
+        if "contactor_adhesion" in snapshot:
+            values = snapshot["contactor_adhesion"][sample]
+        else:
+            adhesion = scene["particle_adhesion"]
+            values = adhesion[sample] if len(adhesion) == len(sample) else np.ones(len(sample))
+        # Positions are unwrapped (periodic x): wrap them into one period, that of the upper
+        # body's row of touching discs (phase 2), 2 r per disc.
+        upper = np.flatnonzero(phases == 2)
+        if len(upper) > 0:
+            centres[:, 0] = np.mod(centres[:, 0], 2.0 * radii[upper].sum())
+        discs = [Circle(centres[c], radii[c]) for c in sample]
+        collection = PatchCollection(discs, cmap="viridis", edgecolor="none")
+        collection.set_array(values)
+        collection.set_clim(0.0, 1.0)
+        axis.add_collection(collection)
+        inclusions = [Circle(centres[c], 0.35 * radii[c]) for c in np.flatnonzero(phases == 1)]
+        axis.add_collection(PatchCollection(inclusions, facecolor="white", edgecolor="none",
+                                            alpha=0.6))
+        bodies = [Circle(centres[c], radii[c]) for c in np.flatnonzero(phases >= 2)]
+        axis.add_collection(PatchCollection(bodies, facecolor="0.6", edgecolor="none"))
+        axis.set_aspect("equal")
+        axis.autoscale_view()
+        axis.set_xlabel("x (µm)")
+        axis.set_ylabel("y (µm)")
+        axis.set_title(f"adhesion β_i of each particle at t = {when:.4g} µs "
+                       "(white dots: inclusions; grey: first bodies)", fontsize=9)
+    figure.colorbar(collection, ax=axes[:, 0].tolist(), label="β_i (eq. 7)")
     figure.savefig(prefix + "-particles.png", dpi=110)
     print(f"wrote {prefix}-damage.png and {prefix}-particles.png")
 

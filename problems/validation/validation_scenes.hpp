@@ -43,9 +43,15 @@ struct SceneObserver {
   std::function<void(MoreauJeanStepper&)> started;
   std::function<void(const MoreauJeanStepper&, const StepRecord&)> stepped;
   std::function<void(std::span<const SceneMeasure>)> measured;
+  // A per-contactor field of the step (one value per contactor, e.g. the wear scene's β_i),
+  // handed before `stepped`: the run command puts the latest one into the snapshots it takes.
+  std::function<void(const char* name, std::span<const double> values)> contactor_field;
 
   void start(MoreauJeanStepper& stepper) const {
     if (started) started(stepper);
+  }
+  void field(const char* name, std::span<const double> values) const {
+    if (contactor_field) contactor_field(name, values);
   }
   void step(const MoreauJeanStepper& stepper, const StepRecord& record,
             std::initializer_list<SceneMeasure> measures = {}) const {

@@ -249,7 +249,7 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
     }
   observer.start(stepper);
   const double h = p.stepping.time_step;
-  std::vector<double> adhesion_sum(result.discs);
+  std::vector<double> adhesion_sum(result.discs), contactor_adhesion;
   for (int step = stepper.steps(); step < p.stepping.steps; ++step) {
     // V reached over -wear_speed_ramp: a sudden start sends a shear wave of strain V/c through
     // the sample, which breaks brittle bonds (strain at peak traction √(w/C)/2R̄) far from the
@@ -321,6 +321,11 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
     m.upper_height = now.positions[upper].y();
     result.series.push_back(m);
     result.contacts = record.contacts;
+    // β_i of eq. 7 per contactor for the snapshots (1 for first-body parts and unbonded discs).
+    contactor_adhesion.assign(now.contactors.size(), 1.0);
+    for (int k = 0; k < result.discs; ++k)
+      if (initial_bonds[k] > 0) contactor_adhesion[k] = adhesion_sum[k] / initial_bonds[k];
+    observer.field("contactor_adhesion", contactor_adhesion);
     observer.step(stepper, record,
                   {{"time", m.time},
                    {"damage", m.damage},
