@@ -57,6 +57,9 @@ TEST_CASE("the settled sample carries the load unbroken; the shear damages it", 
   parameters.length = 10.0;
   parameters.height = 5.0;
   parameters.stepping.steps = 400;
+  // Without the lower body's cohesion: its γ pulls discs within d_w onto the rough wall, which
+  // breaks a few bonds under the load alone (2 % here) and is not what settling is about.
+  parameters.lower_cohesion = 0.0;
   ContactSolver solver;
   solver.set_type("nsn");
   solver.set_tolerance(1e-8);

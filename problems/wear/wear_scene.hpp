@@ -60,7 +60,7 @@ struct WearParameters {
   double energy = 1e-2;              // -wear_energy: w, J/m²
   double cutoff = 1e-3;              // -wear_cutoff: β below it breaks
   double cohesion = 0.0;             // -wear_cohesion: γ between debris, µN
-  double lower_cohesion = 0.0;       // -wear_lower_cohesion: γ sample–lower body, µN
+  double lower_cohesion = 1e4;       // -wear_lower_cohesion: γ sample–lower body, µN (1e-2 N)
   double cohesion_distance = 0.05;   // -wear_cohesion_distance: d_w, µm
   double bonding_distance = 0.02;    // -wear_bonding_distance: bond pairs closer, µm
   int seed = 1;                      // -wear_seed
