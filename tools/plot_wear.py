@@ -56,6 +56,9 @@ def main():
                               ("third_body_qp", "C2-", "q/p third body")]:
         if key in scene:
             bottom.plot(time, scene[key], style, lw=0.8, alpha=0.8, label=label)
+    # q/p of a set that carries almost no pressure (a first third-body disc) is huge and
+    # meaningless: the axis is kept to the range of μ.
+    bottom.set_ylim(0.0, max(1.0, 1.2 * float(np.nanmax(scene["friction"]))))
     bottom.set_ylabel("friction μ, q/p")
     bottom.legend(loc="upper right", fontsize=8)
     bottom.set_xlabel("time (µs)")
