@@ -13,6 +13,11 @@ else()
   list(FILTER DELASSUS_TEST_SOURCES EXCLUDE REGEX ".*/test_siconos_peer\\.cpp$")
 endif()
 add_executable(delassus_tests test_main.cpp ${DELASSUS_TEST_SOURCES})
+if(DELASSUS_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 with -fsanitize reports -Wmaybe-uninitialized inside libstdc++'s <regex>, which
+  # Catch2's main instantiates (std_function.h, regex_automaton.h): not our code.
+  set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 target_link_libraries(delassus_tests PRIVATE delassus_problems Catch2::Catch2 delassus_warnings)
 if(DELASSUS_TEST_SICONOS_PEER)
   target_link_libraries(delassus_tests PRIVATE delassus_siconos_peer)
