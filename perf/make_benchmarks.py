@@ -427,7 +427,7 @@ def main():
         "",
         "## Simulation-level trade-off: the wear case against the solver tolerance",
         "",
-        "`delassus run -scene wear -steps 100 -cs_tol T` (NSGS, fallback prox): final damage "
+        "`delassus run -scene wear -steps 100 -cs_tol T` (the wear case's own solver, nsn with prox as fallback): final damage "
         "1 − β (/scene/damage) and mean friction over the second half (/scene/friction), "
         "against the time the 100 steps' solves took (the run's own `seconds … solve`). The "
         "run's wall time is in the table too: it also holds the scene's settling before "
