@@ -70,8 +70,16 @@ struct MatrixDeleter {
 using OwnedNumericsMatrix = std::unique_ptr<NumericsMatrix, MatrixDeleter>;
 
 struct OptionsDeleter {
-  // solver_options_delete frees what the options hold, not the struct itself (4.4).
+  // Siconos 4.4's solver_options_delete frees what the options hold but not the structs
+  // themselves (its `free(op)` is commented out), its internal solvers' included: so each
+  // internal solver is deleted and freed here first, and the slot cleared so that the
+  // parent's delete skips it (it checks for null).
   void operator()(SolverOptions* options) const {
+    if (options == nullptr) return;
+    for (std::size_t i = 0; i < options->numberOfInternalSolvers; ++i) {
+      (*this)(options->internalSolvers[i]);
+      options->internalSolvers[i] = nullptr;
+    }
     solver_options_delete(options);
     std::free(options);
   }
