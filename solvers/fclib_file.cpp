@@ -269,6 +269,12 @@ class FclibReader {
   H5T_class_t type_class(const Hdf5Handle& dataset, const std::string& name) const {
     const Hdf5Handle type = hdf5_datatype_handle(H5Dget_type(dataset.get()));
     if (!type) fail("cannot read the type of " + name);
+    // A number is at most 16 bytes wide; a (corrupt) type of 4 GB per element would make
+    // H5Dread allocate that much for its conversion buffer (found by fclib_fuzzer).
+    const std::size_t size = H5Tget_size(type.get());
+    if (size == 0 || size > 16)
+      fail(name + " has elements of " + str(static_cast<std::int64_t>(size)) +
+           " bytes; numbers must be 1 to 16 bytes wide");
     return H5Tget_class(type.get());
   }
 
