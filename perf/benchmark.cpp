@@ -81,14 +81,6 @@ const std::vector<OptionSet> kOptionSets = {
     {"enum", "-cs_type enum -cs_max_it 2000000"},
 };
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  for (std::string item; std::getline(stream, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
-
 double real_option(const char* name, double fallback) {
   const std::optional<std::string> text = string_option(name);
   if (!text) return fallback;

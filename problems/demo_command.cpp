@@ -60,14 +60,6 @@ double seconds_to_reach(const SolveSummary& summary, double level) {
   return -1.0;
 }
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  for (std::string item; std::getline(stream, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
-
 // Σ over wall contacts of the vertical impulse on the discs, over h Σ of the downward forces.
 double wall_load_ratio(const DiscPacking& packing, const std::vector<ContactKinematics>& frames,
                        const DiscPackingParameters& parameters, Vec impulse) {

@@ -4,6 +4,8 @@
 
 #include <petscsys.h>
 
+#include <sstream>
+
 namespace delassus {
 
 std::optional<std::string> string_option(const char* name) {
@@ -19,6 +21,14 @@ bool flag_option(const char* name) {
   PetscBool set = PETSC_FALSE;
   DELASSUS_PETSC(PetscOptionsHasName(nullptr, nullptr, name, &set));
   return set;
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
 }
 
 bool help_requested() {

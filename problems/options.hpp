@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace delassus {
 
@@ -13,6 +14,9 @@ std::optional<std::string> string_option(const char* name);
 
 // True when the flag option `name` is given (PetscOptionsHasName).
 bool flag_option(const char* name);
+
+// The non-empty items of a comma-separated list ("nsgs,prox" -> {"nsgs", "prox"}).
+std::vector<std::string> split_list(const std::string& text);
 
 // True when -help (or -h) is on the command line or in an options file.
 bool help_requested();
