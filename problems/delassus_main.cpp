@@ -7,6 +7,7 @@
 
 #include "problems/commands.hpp"
 #include "solvers/error.hpp"
+#include "solvers/petsc_argument_check.hpp"
 
 #include <petscsys.h>
 
@@ -55,6 +56,12 @@ int main(int argc, char** argv) {
   // PETSc sees the arguments after the command name.
   int petsc_argc = argc - 1;
   char** petsc_argv = argv + 1;
+  try {
+    delassus::check_petsc_arguments(argc - 2, argv + 2);
+  } catch (const delassus::Error& error) {
+    std::fprintf(stderr, "delassus: error: %s\n", error.what());
+    return 1;
+  }
   if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, usage) != 0) return 1;
   // Errors come back to us as codes; we print one line instead of PETSc's traceback.
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);

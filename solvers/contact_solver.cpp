@@ -176,7 +176,7 @@ void ContactSolver::set_from_options() {
   set_max_time(max_seconds_);
 
   // The strategy's own options; with -help every registered strategy's, so all are listed.
-  auto read_strategy = [this](SolverStrategy& strategy) -> PetscErrorCode {
+  auto read_strategy = [](SolverStrategy& strategy) -> PetscErrorCode {
     const std::string title =
         "Contact solver strategy " + std::string(strategy.type()) + " options";
     // No block prefix: the strategy's option names already carry it (SolverStrategy::

@@ -14,7 +14,9 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 
@@ -159,6 +161,19 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
     cases.push_back({"solve -problem " + negative_mu.string(), "mu"});
   }
 
+  // PETSc 3.18 dies of SIGSEGV on an unclosed ${ in a file name; we refuse it first, wherever
+  // it is written (single quotes keep the shell from expanding it).
+  cases.push_back({"run -scene drop -steps 1 -options_file '${WORKINGDIRECTORY'",
+                   "value of option -options_file: '${WORKINGDIRECTORY' has '${' with no '}'"});
+  cases.push_back({"run -scene drop -steps 1 -OPTIONS_FILE_YAML 'a${HOME}b${c'", "'a${HOME}b${c'"});
+  cases.push_back({"run -scene drop -steps 1 -log_view ':${X'", "-log_view: ':${X'"});
+  {
+    const fs::path nested = directory / "nested.opts";
+    std::ofstream(nested) << "# a comment with ${ is fine\n-cs_tol 1e-8 -log_view :${Y\n";
+    cases.push_back({"run -scene drop -steps 1 -options_file " + nested.string(),
+                     "options file " + nested.string() + ", value of option -log_view: ':${Y'"});
+  }
+
   for (const Case& test : cases) {
     CAPTURE(test.arguments);
     const CommandResult result = run_cli(test.arguments);
@@ -168,6 +183,13 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
     CHECK_THAT(result.output,
                Catch::StartsWith("delassus: error: ") && Catch::Contains(test.expected));
   }
+  // The environment PETSc reads its options from, inherited by the child.
+  setenv("PETSC_OPTIONS", "-log_view :${Z", 1);
+  const CommandResult from_environment = run_cli("run -scene drop -steps 1");
+  unsetenv("PETSC_OPTIONS");
+  CHECK(from_environment.status == 1);
+  CHECK_THAT(from_environment.output,
+             Catch::Contains("PETSC_OPTIONS, value of option -log_view: ':${Z' has '${'"));
 }
 
 TEST_CASE("a global fclib problem is refused with a clear error", "[cli]") {

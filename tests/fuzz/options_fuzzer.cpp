@@ -7,7 +7,9 @@
 #include "fuzz_petsc.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
+#include "solvers/petsc_argument_check.hpp"
 
+#include <strings.h>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -20,8 +22,9 @@ bool is_separator(unsigned char c) {
 
 // -options_file reads a file named by the input: a fuzzer that found "/dev/zero" would hang
 // in PETSc's reader, not in ours. The delassus program reads no options file of its own.
+// PETSc matches option names without regard to case: -OPTIONS_FILE is one too.
 bool reads_a_file(const std::string& token) {
-  return token.rfind("-options_file", 0) == 0;
+  return strncasecmp(token.c_str(), "-options_file", 13) == 0;
 }
 
 // The input's tokens joined by single spaces, as a shell would pass them.
@@ -50,6 +53,12 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string line = command_line(data, size);
+  // What the delassus program refuses before PetscInitialize never reaches PETSc's parser.
+  try {
+    delassus::refuse_unclosed_substitution(line, "fuzzed options");
+  } catch (const delassus::Error&) {
+    return 0;
+  }
   PetscOptions options = nullptr;
   if (PetscOptionsCreate(&options) != 0) return 0;
   if (PetscOptionsPush(options) == 0) {
