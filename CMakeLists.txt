@@ -20,15 +20,21 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # ---- Reliability options (docs/reliability.md) ---------------------------------------------
 # DELASSUS_SANITIZE: AddressSanitizer and UndefinedBehaviorSanitizer on every target, compile
-# and link; any undefined behaviour aborts (no recovery), so ctest fails on it.
+# and link; any undefined behaviour aborts (no recovery), so ctest fails on it. Four checks are
+# off: with GCC 12 each of use-after-scope, null, alignment and pointer-overflow made the Eigen
+# 2x2 kernels of NSGS 8-10 times slower (60 s against 4.9 s for 30 packing steps, all four on
+# against all four off), and the suite took 27 min; a null dereference still stops the run (ASan
+# reports the SEGV). docs/reliability.md has the measurement.
 # DELASSUS_FUZZ: the libFuzzer targets of tests/fuzz (clang only; they carry ASan and UBSan).
 option(DELASSUS_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
 option(DELASSUS_FUZZ "Build the libFuzzer targets of tests/fuzz (requires clang)" OFF)
 if(DELASSUS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                   -fno-sanitize-recover=undefined)
+  set(DELASSUS_SANITIZER_FLAGS
+      -fsanitize=address,undefined -fno-sanitize-address-use-after-scope
+      -fno-sanitize=null,alignment,pointer-overflow -fno-sanitize-recover=undefined
+      -fno-omit-frame-pointer)
+  add_compile_options(${DELASSUS_SANITIZER_FLAGS})
+  add_link_options(${DELASSUS_SANITIZER_FLAGS})
 endif()
 if(DELASSUS_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "DELASSUS_FUZZ needs clang (libFuzzer): configure with "
