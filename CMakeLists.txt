@@ -22,7 +22,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # DELASSUS_SANITIZE: AddressSanitizer and UndefinedBehaviorSanitizer on every target, compile
 # and link; any undefined behaviour aborts (no recovery), so ctest fails on it. Four checks are
 # off: with GCC 12 each of use-after-scope, null, alignment and pointer-overflow made the Eigen
-# 2x2 kernels of NSGS 8-10 times slower (60 s against 4.9 s for 30 packing steps, all four on
+# 2x2 kernels of NSGS 8-10 times slower (63 s against 4.9 s wall for 30 packing steps, all four on
 # against all four off), and the suite took 27 min; a null dereference still stops the run (ASan
 # reports the SEGV). docs/reliability.md has the measurement.
 # DELASSUS_FUZZ: the libFuzzer targets of tests/fuzz (clang only; they carry ASan and UBSan).
