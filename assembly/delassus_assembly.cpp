@@ -207,6 +207,34 @@ OwnedMat assemble_delassus(std::span<const DiscVector> inverse_masses,
   return delassus;
 }
 
+std::shared_ptr<const FactoredDelassus> factored_delassus(
+    std::span<const DiscVector> inverse_masses, std::span<const ContactJacobian> contacts) {
+  const auto bodies = static_cast<PetscInt>(inverse_masses.size());
+  check_bodies(bodies, contacts);
+  std::vector<double> masses(inverse_masses.size() * kDiscDofs);
+  for (PetscInt k = 0; k < bodies; ++k)
+    for (int i = 0; i < kDiscDofs; ++i) masses[k * kDiscDofs + i] = inverse_masses[k][i];
+  const std::size_t values = contacts.size() * kBlock * kDiscDofs;
+  std::vector<PetscInt> body_a(contacts.size()), body_b(contacts.size());
+  std::vector<double> blocks_a(values, 0.0), blocks_b(values, 0.0);
+  for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+    const ContactJacobian& contact = contacts[alpha];
+    body_a[alpha] = contact.body_a;
+    body_b[alpha] = contact.body_b == kFixedBody ? FactoredDelassus::kNoBody : contact.body_b;
+    double* a = blocks_a.data() + alpha * kBlock * kDiscDofs;
+    double* b = blocks_b.data() + alpha * kBlock * kDiscDofs;
+    for (int i = 0; i < kBlock; ++i)
+      for (int k = 0; k < kDiscDofs; ++k) {
+        a[i * kDiscDofs + k] = contact.block_a(i, k);
+        // u_α = H_α,a v_a − H_α,b v_b: the factors carry the sign.
+        if (contact.body_b != kFixedBody) b[i * kDiscDofs + k] = -contact.block_b(i, k);
+      }
+  }
+  return std::make_shared<const FactoredDelassus>(2, kDiscDofs, std::move(masses),
+                                                  std::move(body_a), std::move(body_b),
+                                                  std::move(blocks_a), std::move(blocks_b));
+}
+
 void fill_contact_free_velocity(Vec free_velocity, std::span<const ContactJacobian> contacts,
                                 std::span<const double> gaps,
                                 std::span<const DiscVector> body_free_velocities,

@@ -22,11 +22,13 @@
 
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/disc.hpp"
+#include "solvers/factored_delassus.hpp"
 #include "solvers/petsc_handle.hpp"
 
 #include <Eigen/Core>
 
 #include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -87,6 +89,11 @@ class DelassusAssembly {
 // Pattern, matrix and values in one call, for a contact set used once.
 OwnedMat assemble_delassus(std::span<const DiscVector> inverse_masses,
                            std::span<const ContactJacobian> contacts);
+
+// The same W as its factors H and M⁻¹ (solvers/factored_delassus.hpp), body b's block with its
+// sign: what NSGS's velocity form and a matrix-free W use instead of the entries.
+std::shared_ptr<const FactoredDelassus> factored_delassus(
+    std::span<const DiscVector> inverse_masses, std::span<const ContactJacobian> contacts);
 
 // q_α = H_α v_free + max(g_α, 0)/h e_n (the gap term of the θ-method, DESIGN.md, law 1), into a
 // Vec of length 2·contacts. `body_free_velocities[k]` is v_free of body k; `gaps[α]` is g_α.

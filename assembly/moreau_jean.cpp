@@ -226,14 +226,20 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
   const auto size = static_cast<PetscInt>(2 * count);
   record.pattern_reused = pattern_valid_;
   if (!pattern_valid_) {
-    assembly_ = std::make_unique<DelassusAssembly>(bodies, jacobians_);
-    delassus_ = assembly_->create_matrix();
+    if (!options_.matrix_free_delassus) {
+      assembly_ = std::make_unique<DelassusAssembly>(bodies, jacobians_);
+      delassus_ = assembly_->create_matrix();
+    }
     free_velocity_ = create_sequential_vector(size);
     impulse_ = create_sequential_vector(size);
     velocity_ = create_sequential_vector(size);
     pattern_valid_ = true;
   }
-  assembly_->fill(delassus_, inverse_masses_, jacobians_);
+  factors_ = factored_delassus(inverse_masses_, jacobians_);
+  if (options_.matrix_free_delassus)
+    delassus_ = create_matrix_free_delassus(factors_);
+  else
+    assembly_->fill(delassus_, inverse_masses_, jacobians_);
   fill_contact_free_velocity(free_velocity_, jacobians_, gaps_, free_velocities_, h);
 }
 
@@ -441,6 +447,7 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
   } else {
     problem_.emplace(2, shared_reference(delassus_), shared_reference(free_velocity_), friction_);
     ContactProblem& problem = *problem_;
+    problem.set_factors(factors_);
     if (options_.interactions) problem.set_laws(laws_, law_index_);
     problem.title = "Moreau-Jean step " + std::to_string(record.step);
     problem.description = "2D contact problem of step " + std::to_string(record.step) +

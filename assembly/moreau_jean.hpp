@@ -6,7 +6,9 @@
 //   assemble  frames, gaps g* and H at the predicted configuration q + (1 − θ) h v;
 //             v_free = v + h M⁻¹ F_ext (driven dofs at their velocity, blocked ones at 0);
 //             W = H M⁻¹ Hᵀ through DelassusAssembly (pattern rebuilt only when the contact set
-//             changed, values refilled in place otherwise); q = H v_free + max(g*, 0)/h e_n;
+//             changed, values refilled in place otherwise), or with matrix_free_delassus a
+//             shell over H and M⁻¹ (the factors go with every problem, for NSGS's velocity
+//             form); q = H v_free + max(g*, 0)/h e_n;
 //   solve     u = W r + q with a law per contact — Signorini–Coulomb, or with an
 //             InteractionTable (options.interactions) the cohesive zone law of a bond or the
 //             cohesive contact law of the pair's phases — by the ContactSolver given,
@@ -61,6 +63,10 @@ struct MoreauJeanOptions {
   double friction = 0.3;         // μ between discs
   double wall_friction = 0.3;    // μ between a disc and a wall
   bool warm_start = true;        // start each solve from the contacts' previous r
+  // W as a shell over H and M⁻¹ (solvers/factored_delassus.hpp) instead of an assembled
+  // matrix: no assembly, only strategies that multiply by W (nsgs -cs_nsgs_storage velocity,
+  // eg). Every problem carries the factors either way.
+  bool matrix_free_delassus = false;
   // Laws per pair of phases (bonds, cohesion, μ). Null: Signorini–Coulomb everywhere with
   // `friction` and `wall_friction`.
   std::shared_ptr<const InteractionTable> interactions;
@@ -195,6 +201,7 @@ class MoreauJeanStepper {
 
   std::unique_ptr<DelassusAssembly> assembly_;
   OwnedMat delassus_;
+  std::shared_ptr<const FactoredDelassus> factors_;  // H and M⁻¹ of the step's W
   OwnedVec free_velocity_;
   OwnedVec impulse_;
   std::optional<ContactProblem> problem_;

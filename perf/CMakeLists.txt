@@ -1,6 +1,9 @@
 # perf/: benchmarks, each one documented command (docs/dynamics-benchmark.md).
 add_executable(delassus_step_benchmark step_benchmark.cpp)
 target_link_libraries(delassus_step_benchmark PRIVATE delassus_problems delassus_warnings)
+# NSGS storage modes: explicit W, velocity form, matrix-free W (perf/storage_table.py).
+add_executable(delassus_storage_benchmark storage_benchmark.cpp)
+target_link_libraries(delassus_storage_benchmark PRIVATE delassus_problems delassus_warnings)
 
 # --- siconos peer (begin) ---
 # Siconos numerics 4.4 (Debian libsiconos-numerics-dev), the peer of issue 7: linked here (and

@@ -104,7 +104,21 @@ void ContactProblem::set_initial_guess(OwnedVec guess) {
   initial_guess_ = std::move(guess);
 }
 
+void ContactProblem::set_factors(std::shared_ptr<const FactoredDelassus> factors) {
+  if (factors && (factors->dimension() != dimension_ || factors->contacts() != contacts()))
+    throw Error("W's factors are of " + std::to_string(factors->contacts()) +
+                " contacts in dimension " + std::to_string(factors->dimension()) +
+                "; the problem has " + std::to_string(contacts()) + " in dimension " +
+                std::to_string(dimension_));
+  factors_ = std::move(factors);
+}
+
+bool ContactProblem::matrix_free() const {
+  return is_matrix_free(delassus_);
+}
+
 PetscInt ContactProblem::stored_nonzeros() const {
+  if (matrix_free()) return factors_ ? factors_->stored_values() : 0;
   MatInfo info;
   DELASSUS_PETSC(MatGetInfo(delassus_, MAT_GLOBAL_SUM, &info));
   return static_cast<PetscInt>(info.nz_used);
@@ -115,6 +129,8 @@ void ContactProblem::validate() const {
   if (initial_guess_) check_vector_finite(initial_guess_, "initial guess");
   PetscInt first_row = 0, end_row = 0;
   DELASSUS_PETSC(MatGetOwnershipRange(delassus_, &first_row, &end_row));
+  // A matrix-free W has no entries to read; its factors were checked when they were built.
+  if (matrix_free()) end_row = first_row;
   for (PetscInt row = first_row; row < end_row; ++row) {
     PetscInt count = 0;
     const PetscInt* columns = nullptr;

@@ -7,6 +7,7 @@
 // fclib HDF5 file and read back (solvers/fclib_file.hpp).
 
 #include "laws/interaction_law.hpp"
+#include "solvers/factored_delassus.hpp"
 #include "solvers/petsc_handle.hpp"
 
 #include <memory>
@@ -46,7 +47,16 @@ class ContactProblem {
   Vec initial_guess() const { return initial_guess_; }  // null when there is none
   void set_initial_guess(OwnedVec guess);
 
-  // Non-zeros stored in W.
+  // W's factors H and M⁻¹ (solvers/factored_delassus.hpp) when the problem comes from an
+  // assembly that has them (the Moreau–Jean stepper), null otherwise (fclib files carry only W).
+  // With them NSGS can sweep in the velocity form; W itself may then be matrix-free (a shell
+  // over them, create_matrix_free_delassus). Throws Error when their dimension or number of
+  // contacts is not the problem's.
+  const FactoredDelassus* factors() const { return factors_.get(); }
+  void set_factors(std::shared_ptr<const FactoredDelassus> factors);
+  bool matrix_free() const;  // W is a shell: only products and its diagonal are available
+
+  // Non-zeros stored in W (for a matrix-free W, the values stored in its factors).
   PetscInt stored_nonzeros() const;
 
   // Throws Error naming the first defect: NaN/Inf in W, q or the guess, a μ the law refuses.
@@ -66,6 +76,7 @@ class ContactProblem {
   LawTable laws_;
   std::vector<int> law_index_;
   OwnedVec initial_guess_;
+  std::shared_ptr<const FactoredDelassus> factors_;
 };
 
 // A new sequential Vec of the problem's size and block size, set to zero.

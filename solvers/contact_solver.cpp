@@ -215,6 +215,17 @@ SolveSummary ContactSolver::solve(const ContactProblem& problem, Vec impulse) {
   if (length != problem.size())
     throw Error("impulse vector has length " + std::to_string(length) + "; the problem has " +
                 std::to_string(problem.size()) + " unknowns");
+  if (problem.matrix_free()) {
+    const auto refuse = [&](const SolverStrategy& strategy, const char* option) {
+      if (strategy.reads_delassus_entries())
+        throw Error("option -" + prefix_ + option + ": strategy " + std::string(strategy.type()) +
+                    " reads W's entries, and this problem's W is matrix-free "
+                    "(-delassus_matrix_free): use nsgs with -" +
+                    prefix_ + "cs_nsgs_storage velocity, or eg, or assemble W");
+    };
+    refuse(*strategy_, "cs_type");
+    if (fallback_) refuse(*fallback_, "cs_fallback");
+  }
   OwnedVec velocity = create_impulse_vector(problem);
   const auto error_of = [&](Vec r) {
     const ErrorBreakdown error = common_error(problem, r, velocity);

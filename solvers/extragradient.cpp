@@ -26,6 +26,7 @@ namespace {
 class ExtraGradientStrategy final : public SolverStrategy {
  public:
   std::string_view type() const override { return "eg"; }
+  bool reads_delassus_entries() const override { return false; }  // products and diagonal only
 
   PetscErrorCode set_from_options(PetscOptionItems* PetscOptionsObject) override {
     PetscFunctionBeginUser;

@@ -74,6 +74,11 @@ class SolverStrategy {
   virtual StrategyOutcome solve(const ContactProblem& problem, Vec impulse,
                                 SolveContext& context) = 0;
 
+  // Whether solve() reads W's entries (MatGetRow, MatDuplicate, …). A matrix-free W
+  // (ContactProblem::matrix_free) offers only products and its diagonal; ContactSolver refuses
+  // such a problem to a strategy that says true here, naming the strategy.
+  virtual bool reads_delassus_entries() const { return true; }
+
   // Strategies that can take a linear complementarity problem (Lemke, VI, Tao, …) say so and
   // solve it from the start value in `unknowns` (z); the driver judges z by the LCP error.
   virtual bool solves_lcp() const { return false; }

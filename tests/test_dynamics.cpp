@@ -7,6 +7,7 @@
 
 #include "assembly/moreau_jean.hpp"
 #include "cli_runner.hpp"
+#include "deposited_packing.hpp"
 #include "problems/disc_packing.hpp"
 #include "problems/validation/validation_scenes.hpp"
 #include "scratch_directory.hpp"
@@ -266,15 +267,7 @@ TEST_CASE("a deposited packing stays at rest over warm-started steps on a kept p
   parameters.box_width = 8.0;
   parameters.top_load = 0.0;
   const DiscPacking packing = generate_disc_packing(parameters);
-  BodyState state;
-  state.gravity = {0.0, -parameters.gravity};
-  for (std::size_t k = 0; k < packing.discs.size(); ++k)
-    state.add_disc(packing.discs[k], packing.centres[k]);
-  MoreauJeanOptions options;
-  options.time_step = parameters.time_step;
-  options.alert_distance = packing.alert_distance;
-  options.friction = options.wall_friction = parameters.friction;
-  MoreauJeanStepper stepper(std::move(state), packing.walls, options);
+  MoreauJeanStepper stepper = delassus::testing::deposited_packing_stepper(parameters);
   // Dense packings are hard for NSGS (DESIGN.md: 1e5-1e6 sweeps for 1e-8); 1e-6 keeps it fast.
   ContactSolver solver = nsgs_solver(1e-6, 200000);
   std::vector<StepRecord> records;
@@ -321,15 +314,7 @@ TEST_CASE("cost of one step on deposited packings", "[.][dynamics_cost]") {
     DiscPackingParameters parameters;
     parameters.discs = discs;
     parameters.box_width = std::sqrt(static_cast<double>(discs));
-    const DiscPacking packing = generate_disc_packing(parameters);
-    BodyState state;
-    state.gravity = {0.0, -parameters.gravity};
-    for (std::size_t k = 0; k < packing.discs.size(); ++k)
-      state.add_disc(packing.discs[k], packing.centres[k]);
-    MoreauJeanOptions options;
-    options.time_step = parameters.time_step;
-    options.alert_distance = packing.alert_distance;
-    MoreauJeanStepper stepper(std::move(state), packing.walls, options);
+    MoreauJeanStepper stepper = delassus::testing::deposited_packing_stepper(parameters);
     ContactSolver solver = nsgs_solver(1e-3, 1000000);
     for (int step = 0; step < 3; ++step) {
       const StepRecord r = stepper.step(solver);

@@ -54,6 +54,7 @@ MoreauJeanOptions stepper_options(const SceneStepping& stepping, double alert_di
   MoreauJeanOptions options;
   options.time_step = stepping.time_step;
   options.theta = stepping.theta;
+  options.matrix_free_delassus = stepping.matrix_free_delassus;
   options.alert_distance = alert_distance;
   options.friction = friction;
   options.wall_friction = friction;

@@ -23,6 +23,7 @@ struct SceneStepping {
   int steps = 100;
   double time_step = 1e-3;
   double theta = 0.5;
+  bool matrix_free_delassus = false;  // -delassus_matrix_free (MoreauJeanOptions)
 };
 
 // One of a scene's own measures of a step (the bond scene's opening, the wear scene's damage):
