@@ -62,10 +62,26 @@ target_link_libraries(delassus_laws PUBLIC Eigen3::Eigen PRIVATE delassus_warnin
 
 # solvers/: contact problems, files, the common error and the strategies.
 file(GLOB DELASSUS_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/solvers/*.cpp)
+list(FILTER DELASSUS_SOLVER_SOURCES EXCLUDE REGEX ".*/hdf5_probe_main\\.cpp$")
 add_library(delassus_solvers STATIC ${DELASSUS_SOLVER_SOURCES})
 target_link_libraries(delassus_solvers
   PUBLIC delassus_laws PkgConfig::PETSC MPI::MPI_C PkgConfig::HDF5_OPENMPI
   PRIVATE delassus_warnings)
+# The child that reads a file with libhdf5 alone before we do (solvers/hdf5_probe.hpp): its own
+# small program, found by the path compiled into the library. It links libhdf5 only (PETSc's
+# headers for solvers/error.hpp, not its libraries) and carries no sanitizer or fuzzer
+# instrumentation: it runs once per file read, and an instrumented start-up cost the fuzzers
+# 30 times their speed; its crashes are what the caller looks for.
+add_executable(delassus_hdf5_probe solvers/hdf5_probe_main.cpp solvers/hdf5_probe.cpp)
+set_property(TARGET delassus_hdf5_probe PROPERTY COMPILE_OPTIONS "")
+set_property(TARGET delassus_hdf5_probe PROPERTY LINK_OPTIONS "")
+target_include_directories(delassus_hdf5_probe PRIVATE ${PROJECT_SOURCE_DIR}
+  $<TARGET_PROPERTY:PkgConfig::PETSC,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:MPI::MPI_C,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(delassus_hdf5_probe PRIVATE PkgConfig::HDF5_OPENMPI delassus_warnings)
+target_compile_definitions(delassus_solvers PRIVATE
+  DELASSUS_HDF5_PROBE_PROGRAM="$<TARGET_FILE:delassus_hdf5_probe>")
+add_dependencies(delassus_solvers delassus_hdf5_probe)
 
 # assembly/: bodies, contacts and the explicit Delassus matrix.
 file(GLOB DELASSUS_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assembly/*.cpp)

@@ -2,6 +2,7 @@
 
 #include "solvers/atomic_write.hpp"
 #include "solvers/error.hpp"
+#include "solvers/hdf5_probe.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -371,6 +372,7 @@ Checkpoint::Checkpoint(std::string path) : path_(std::move(path)) {
   };
   std::error_code error;
   if (!std::filesystem::is_regular_file(path_, error)) fail("it does not exist or is not a file");
+  probe_hdf5_file_in_child(path_, "checkpoint");
   file_ = hdf5_file_handle(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!file_) fail("HDF5 cannot open it (not an HDF5 file, or truncated)");
   const Reader read(path_, file_.get());

@@ -4,6 +4,7 @@
 
 #include "solvers/error.hpp"
 #include "solvers/hdf5_file.hpp"
+#include "solvers/hdf5_probe.hpp"
 
 #include <unistd.h>
 
@@ -129,6 +130,34 @@ OwnedVec make_vector(const std::vector<double>& values, int block_size) {
 // An fclib file opened for reading, known to hold /fclib_local. Opening it fails with one Error
 // that says why the file is not one; every later failure is one Error that starts with
 // "problem file '<path>': " and names the dataset.
+// The names the readers below look up, for the child that reads a file first
+// (solvers/hdf5_probe.hpp): the fixed ones and the first guesses.
+const std::vector<std::string>& looked_up_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list = {"/fclib_local/spacedim",
+                                     "/fclib_local/W/m",
+                                     "/fclib_local/W/n",
+                                     "/fclib_local/W/nz",
+                                     "/fclib_local/W/nzmax",
+                                     "/fclib_local/W/p",
+                                     "/fclib_local/W/i",
+                                     "/fclib_local/W/x",
+                                     "/fclib_local/vectors/q",
+                                     "/fclib_local/vectors/mu",
+                                     "/fclib_local/info/title",
+                                     "/fclib_local/info/description",
+                                     "/fclib_local/info/math_info",
+                                     "/fclib_global",
+                                     "/solution/r",
+                                     "/solution/u",
+                                     "/guesses/number_of_guesses"};
+    for (int k = 1; k <= 3; ++k)
+      for (const char* part : {"/r", "/u"}) list.push_back("/guesses/" + std::to_string(k) + part);
+    return list;
+  }();
+  return names;
+}
+
 class FclibReader {
  public:
   explicit FclibReader(const std::string& path) : path_(path) {
@@ -149,6 +178,7 @@ class FclibReader {
     }
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw Error("problem file '" + path + "' is not an HDF5 file");
+    probe_hdf5_file_in_child(path, "problem file", looked_up_names());
     file_ = hdf5_file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     if (!file_)
       throw Error("cannot open problem file '" + path +

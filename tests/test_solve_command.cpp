@@ -161,6 +161,10 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
     cases.push_back({"solve -problem " + negative_mu.string(), "mu"});
   }
 
+  // libhdf5 1.10.8 dies of SIGSEGV on this fuzzer input; the probe child takes the crash.
+  cases.push_back({"solve -problem " + std::string(DELASSUS_SOURCE_DIR) +
+                       "/tests/fuzz/corpus/fclib/overlapping-local-heap.hdf5",
+                   "overlapping-local-heap.hdf5' is malformed: libhdf5 crashed reading it"});
   // PETSc 3.18 dies of SIGSEGV on an unclosed ${ in a file name; we refuse it first, wherever
   // it is written (single quotes keep the shell from expanding it).
   cases.push_back({"run -scene drop -steps 1 -options_file '${WORKINGDIRECTORY'",
