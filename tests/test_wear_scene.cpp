@@ -42,6 +42,10 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
     CHECK(std::isfinite(m.friction));
     CHECK(m.third_body >= 0);
     CHECK(m.third_body <= r.discs);
+    // No third body, no interface: its stress is undefined, not zero.
+    if (m.third_body == 0) CHECK(std::isnan(m.interface_qp));
+    // The interface's contacts are among the first body's and the third body's.
+    if (std::isnan(m.third_body_qp)) CHECK(std::isnan(m.interface_qp));
   }
   REQUIRE(r.particle_adhesion.size() == static_cast<std::size_t>(r.discs));
   for (const double beta : r.particle_adhesion) {
@@ -85,7 +89,8 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   INFO(run.output);
   REQUIRE(run.status == 0);
   CHECK_THAT(run.output, Catch::Contains("wear: ") && Catch::Contains("bonds at t = 0"));
-  for (const char* name : {"/scene/time", "/scene/damage", "/scene/friction", "/scene/third_body"})
+  for (const char* name : {"/scene/time", "/scene/damage", "/scene/friction", "/scene/third_body",
+                           "/scene/interface_qp"})
     CHECK(delassus::testing::read_dataset<double>(output, name).size() == 5);
   const auto bad = delassus::testing::run_cli("run -scene wear -wear_geometry 7");
   CHECK(bad.status == 1);

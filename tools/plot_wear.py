@@ -53,7 +53,8 @@ def main():
         twin.set_ylabel("third-body discs", color="C7")
     bottom.plot(time, scene["friction"], "C3-", lw=1, label="μ = |R_x| / |R_y| (eq. 9)")
     for key, style, label in [("first_body_qp", "C0-", "q/p first body (eq. 10)"),
-                              ("third_body_qp", "C2-", "q/p third body")]:
+                              ("third_body_qp", "C2-", "q/p third body"),
+                              ("interface_qp", "C1:", "q/p first/third-body interface")]:
         if key in scene:
             bottom.plot(time, scene[key], style, lw=0.8, alpha=0.8, label=label)
     # q/p of a set that carries almost no pressure (a first third-body disc) is huge and

@@ -300,21 +300,31 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
     // Eq. 10 summed over each set: on disc a the force f = (r_n n + r_t t)/h acts at
     // l = −R_a n from its centre, on disc b −f at l = +R_b n (n points from b to a).
     Eigen::Matrix2d first_sum = Eigen::Matrix2d::Zero(), third_sum = Eigen::Matrix2d::Zero();
+    Eigen::Matrix2d interface_sum = Eigen::Matrix2d::Zero();
+    // A side of a contact is third body when it is a sample disc with β_i = 0; walls and the
+    // first bodies' parts are first body.
+    const auto third = [&](int contactor, bool wall) {
+      return !wall && contactor < result.discs && in_third_body[contactor];
+    };
     for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
       const ContactKey& key = contacts[alpha].key;
       const ContactKinematics& frame = stepper.kinematics()[alpha];
       const Eigen::Vector2d force = (contacts[alpha].impulse.x() * frame.normal +
                                      contacts[alpha].impulse.y() * frame.tangent) /
                                     h;
+      const bool across = third(key.a, false) != third(key.b, key.against_wall);
       const auto add = [&](int contactor, const Eigen::Vector2d& f, const Eigen::Vector2d& l) {
         if (contactor >= result.discs) return;  // a first body's part
-        (in_third_body[contactor] ? third_sum : first_sum) += f * l.transpose();
+        const Eigen::Matrix2d moment = f * l.transpose();
+        (in_third_body[contactor] ? third_sum : first_sum) += moment;
+        if (across) interface_sum += moment;
       };
       add(key.a, force, -now.contactors[key.a].radius * frame.normal);
       if (!key.against_wall) add(key.b, -force, now.contactors[key.b].radius * frame.normal);
     }
     m.first_body_qp = deviatoric_ratio(first_sum);
     m.third_body_qp = deviatoric_ratio(third_sum);
+    m.interface_qp = deviatoric_ratio(interface_sum);
     for (const PersistentContact& contact : contacts)
       if (contact.bond.bonded_at_start)
         m.decohesion_energy += p.energy * contact.bond.area * (1.0 - contact.bond.adhesion);
@@ -339,6 +349,7 @@ WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
                    {"upper_height", m.upper_height},
                    {"first_body_qp", m.first_body_qp},
                    {"third_body_qp", m.third_body_qp},
+                   {"interface_qp", m.interface_qp},
                    {"decohesion_energy", m.decohesion_energy}});
   }
   for (int k = 0; k < result.discs; ++k)

@@ -80,8 +80,10 @@ struct WearMeasures {
   double upper_height = 0.0;          // of the upper body's centre, µm
   // q/p of the granular stress tensor (eq. 10, σ = Σ f ⊗ l over the set's discs, symmetrised;
   // p = (σ₁ + σ₂)/2, q = |σ₁ − σ₂|/2 in 2D) of the first body (sample discs with β_i > 0) and of
-  // the third body (β_i = 0); NaN while the set carries no force.
-  double first_body_qp = 0.0, third_body_qp = 0.0;
+  // the third body (β_i = 0); NaN while the set carries no force. Their interface: the
+  // contacts between a third-body disc and the first body (an intact sample disc, or a part of
+  // the upper or lower body), σ summed over the sample discs' sides of those contacts.
+  double first_body_qp = 0.0, third_body_qp = 0.0, interface_qp = 0.0;
   double decohesion_energy = 0.0;  // Σ w S (1 − β) over the initial bonds, pJ (b = 0)
 };
 
