@@ -5,8 +5,8 @@
 //   matrix-free  the same sweeps, W a shell over H and M⁻¹: nothing is assembled.
 // as LMGC90's nlgs offers "stored Delassus loops" and "exchange local-global".
 //
-//   ./build/perf/delassus_storage_benchmark [-sizes 1000,4000,16000] [-sweeps 1000] [-repeats 3]
-//       [-tolerance 1e-4] [-seed 1]   (perf/storage_table.py writes docs/benchmarks-storage.md)
+//   ./build/perf/delassus_storage_benchmark [-sizes 1000,4000] [-sweeps 1000] [-repeats 3]
+//       [-tolerance 1e-3] [-seed 1]   (perf/storage_table.py writes docs/benchmarks-storage.md)
 //
 // Scene: periodic dense packings (generate_disc_packing, box width round(√N) diameters, a floor,
 // gravity, friction 0.3), discs numbered top-down, at rest as deposited. For each size:
@@ -44,10 +44,10 @@ using Clock = std::chrono::steady_clock;
 
 constexpr char kHelp[] =
     "NSGS storage modes (explicit W, velocity form, matrix-free W) on periodic disc packings.\n"
-    "  -sizes N1,N2,...   disc counts (default 1000,4000,16000)\n"
+    "  -sizes N1,N2,...   disc counts (default 1000,4000)\n"
     "  -sweeps K          sweeps of the fixed-work timing (default 1000)\n"
     "  -repeats R         runs per timing, median reported (default 3)\n"
-    "  -tolerance T       of the time-to-tolerance solves (default 1e-4)\n"
+    "  -tolerance T       of the time-to-tolerance solves (default 1e-3)\n"
     "  -seed S            deposition seed (default 1)\n";
 
 const char* const kModes[] = {"explicit", "velocity", "matrix-free"};
@@ -124,13 +124,13 @@ int main(int argc, char** argv) {
   if (PetscInitialize(&argc, &argv, nullptr, kHelp) != 0) return 1;
   int status = 0;
   try {
-    PetscInt sizes[16] = {1000, 4000, 16000};
+    PetscInt sizes[16] = {1000, 4000};
     PetscInt size_count = 16;
     PetscBool given = PETSC_FALSE;
     DELASSUS_PETSC(PetscOptionsGetIntArray(nullptr, nullptr, "-sizes", sizes, &size_count, &given));
-    if (!given) size_count = 3;
+    if (!given) size_count = 2;
     PetscInt sweeps = 1000, repeats = 3, seed = 1;
-    PetscReal tolerance = 1e-4;
+    PetscReal tolerance = 1e-3;
     DELASSUS_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-sweeps", &sweeps, nullptr));
     DELASSUS_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-repeats", &repeats, nullptr));
     DELASSUS_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-seed", &seed, nullptr));
