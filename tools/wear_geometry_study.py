@@ -12,6 +12,8 @@ down), then prints the numbers behind each of the paper's findings and whether i
   5. mu starts near the first-body q/p and ends near the third-body q/p.
 
     tools/wear_geometry_study.py [--delassus build/delassus] [--out DIR] [-- extra run options]
+    tools/wear_geometry_study.py --print-commands [...]   # the runs, to start them in parallel
+    tools/wear_geometry_study.py --reuse [...]            # then the checks on their files
 """
 
 import argparse
@@ -25,12 +27,19 @@ import numpy as np
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
 
-def run(delassus, geometry, out, extra):
-    path = os.path.join(out, f"geometry-{geometry}.h5")
+def command_of(delassus, geometry, out, extra):
     options_file = os.path.join(os.path.dirname(__file__), "..", "problems", "wear", "paper",
                                 f"fig08-11-geometry-{geometry}.opts")
-    command = [delassus, "run", "-scene", "wear", "-options_file", options_file] + SCALED + \
-        extra + ["-output", path]
+    return [delassus, "run", "-scene", "wear", "-options_file", options_file] + SCALED + \
+        extra + ["-output", os.path.join(out, f"geometry-{geometry}.h5")]
+
+
+def run(delassus, geometry, out, extra, reuse=False):
+    path = os.path.join(out, f"geometry-{geometry}.h5")
+    if reuse:  # the runs were made before (e.g. in parallel, with the same options)
+        with h5py.File(path) as f:
+            return {key: f["scene"][key][:] for key in f["scene"]}
+    command = command_of(delassus, geometry, out, extra)
     print("$", " ".join(command), flush=True)
     done = subprocess.run(command, capture_output=True, text=True)
     summary = [line for line in done.stdout.splitlines() if not line.startswith("  step")]
@@ -45,10 +54,18 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--delassus", default="build/delassus")
     parser.add_argument("--out", default="wear-study")
+    parser.add_argument("--reuse", action="store_true",
+                        help="read DIR/geometry-G.h5 of earlier runs instead of running")
+    parser.add_argument("--print-commands", action="store_true",
+                        help="print the three run commands (to run them in parallel) and stop")
     parser.add_argument("extra", nargs="*")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    series = {g: run(args.delassus, g, args.out, args.extra) for g in (1, 2, 3)}
+    if args.print_commands:
+        for g in (1, 2, 3):
+            print(" ".join(command_of(args.delassus, g, args.out, args.extra)))
+        return
+    series = {g: run(args.delassus, g, args.out, args.extra, args.reuse) for g in (1, 2, 3)}
 
     print("\ngeometry  damage  mm      mi      ii      growth(1st half)  growth(last qtr)  "
           "mu(last qtr)  mu(first 10%)  qp1(first 10%)  qp3(last qtr)  third-body um")
