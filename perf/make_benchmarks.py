@@ -376,6 +376,7 @@ def main():
         f"Generated on {datetime.date.today().isoformat()} in {total:.0f} s "
         f"(dumps {steps['dumps']:.0f} s, driver {steps['driver']:.0f} s, wear trade-off "
         f"{steps['wear']:.0f} s" + (f", peer {steps['peer']:.0f} s" if peer_done else "") +
+        (f", storage modes {steps['storage']:.0f} s" if "storage" in steps else "") +
         f", charts {steps['charts']:.0f} s).",
         f"Machine: `{uname}`; CPU {cpu}, {cores} cores (shared with other jobs: times are wall "
         "seconds and carry that noise).",
