@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -38,9 +39,11 @@ void read_elements(hid_t file_type, hid_t space, hssize_t count, const ProbeLimi
   const std::size_t size = H5Tget_size(memory_type);
   if (count > 0 && size > 0 && static_cast<hsize_t>(count) * size <= limits.bytes) {
     std::vector<unsigned char> buffer(static_cast<std::size_t>(count) * size);
-    if (read(memory_type, buffer.data()) >= 0 && H5Tdetect_class(memory_type, H5T_VLEN) > 0)
-      H5Dvlen_reclaim(memory_type, space, H5P_DEFAULT, buffer.data());
-    if (H5Tis_variable_str(memory_type) > 0)
+    // Variable-length data (H5Tdetect_class does not count a variable-length string as
+    // H5T_VLEN) is allocated by a successful read only, and freed once.
+    const bool variable_length =
+        H5Tdetect_class(memory_type, H5T_VLEN) > 0 || H5Tis_variable_str(memory_type) > 0;
+    if (read(memory_type, buffer.data()) >= 0 && variable_length)
       H5Dvlen_reclaim(memory_type, space, H5P_DEFAULT, buffer.data());
   }
   H5Tclose(memory_type);
@@ -139,22 +142,27 @@ void probe_hdf5_file(const std::string& path, std::span<const std::string> names
   const rlimit bound{address_space, address_space};
   setrlimit(RLIMIT_AS, &bound);
   // A dataset declaring more than the file can hold is for the caller to refuse by name.
-  const ProbeLimits limits{std::max<hsize_t>(hsize_t{1} << 20, 8 * file_bytes)};
+  ProbeLimits limits{std::max<hsize_t>(hsize_t{1} << 20, 8 * file_bytes)};
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file >= 0) {
-    auto* data = const_cast<ProbeLimits*>(&limits);
+    void* data = &limits;
     if (names.empty())
       H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, data, H5O_INFO_BASIC);
     // The caller's names only: what it will do, at about its cost (a full visit of a
     // malformed file can cost far more than the caller, which stops at its first error).
+    // Every lookup as the caller makes it; each object read once (the names share their
+    // groups: /fclib_local is a prefix of 13 of them).
+    std::set<std::string> visited;
     for (const std::string& name : names)
       for (std::size_t slash = name.find('/', 1);; slash = name.find('/', slash + 1)) {
         const std::string prefix = name.substr(0, slash);
         if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) break;
-        H5O_info_t info;
-        if (H5Oget_info_by_name2(file, prefix.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0)
-          break;
-        visit_object(file, prefix.c_str(), &info, data);
+        if (visited.insert(prefix).second) {
+          H5O_info_t info;
+          if (H5Oget_info_by_name2(file, prefix.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0)
+            break;
+          visit_object(file, prefix.c_str(), &info, data);
+        }
         if (slash == std::string::npos) break;
       }
     // No H5Fclose: on some malformed files closing loops; the process ends with _exit.
