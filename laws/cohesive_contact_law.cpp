@@ -41,6 +41,7 @@ CohesiveContactLaw2D::CohesiveContactLaw2D(const CohesiveContactParameters& para
   parameters_.validate();
   require(std::isfinite(time_step) && time_step > 0.0, "time_step", time_step,
           "finite and > 0 (s)");
+  time_step_ = time_step;
   shift_ = parameters_.force * time_step;
 }
 

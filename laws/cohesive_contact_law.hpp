@@ -52,6 +52,7 @@ class CohesiveContactLaw2D final : public InteractionLaw {
 
   const CohesiveContactParameters& parameters() const { return parameters_; }
   double impulse_shift() const { return shift_; }  // γ h, N·s
+  double time_step() const { return time_step_; }  // h, s
 
  protected:
   LocalSolveResult do_solve_local(const double* delassus_block, const double* free_velocity,
@@ -70,6 +71,7 @@ class CohesiveContactLaw2D final : public InteractionLaw {
   Eigen::Vector2d shifted(const double* impulse) const;  // s = r + γ h e_n
 
   CohesiveContactParameters parameters_;
+  double time_step_;
   double shift_;
   SignoriniCoulomb2D signorini_;
 };

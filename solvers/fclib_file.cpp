@@ -1,4 +1,5 @@
 #include "solvers/fclib_file.hpp"
+#include "laws/law_record.hpp"
 #include "solvers/atomic_write.hpp"
 #include "solvers/vector_values.hpp"
 
@@ -17,6 +18,8 @@
 #include <filesystem>
 #include <limits>
 #include <span>
+#include <sstream>
+#include <stdexcept>
 #include <utility>
 
 namespace delassus {
@@ -150,7 +153,13 @@ const std::vector<std::string>& looked_up_names() {
                                      "/fclib_global",
                                      "/solution/r",
                                      "/solution/u",
-                                     "/guesses/number_of_guesses"};
+                                     "/guesses/number_of_guesses",
+                                     "/delassus_laws/format_version",
+                                     "/delassus_laws/law_names",
+                                     "/delassus_laws/count",
+                                     "/delassus_laws/kind",
+                                     "/delassus_laws/values",
+                                     "/delassus_laws/law_index"};
     for (int k = 1; k <= 3; ++k)
       for (const char* part : {"/r", "/u"}) list.push_back("/guesses/" + std::to_string(k) + part);
     return list;
@@ -401,6 +410,7 @@ class FclibReader {
 constexpr const char* spacedim_name = "/fclib_local/spacedim";
 constexpr const char* q_name = "/fclib_local/vectors/q";
 constexpr const char* mu_name = "/fclib_local/vectors/mu";
+constexpr int laws_format_version = 1;
 
 struct LocalSizes {
   int spacedim = 0;
@@ -529,6 +539,71 @@ FclibSolution read_pair(const FclibReader& file, const std::string& group, std::
   pair.impulse = file.read_vector(group + "/r", m, unknowns_requirement(m));
   pair.velocity = file.read_vector(group + "/u", m, unknowns_requirement(m));
   return pair;
+}
+
+// The /delassus_laws extension (header): the law table and each contact's index into it, or
+// nothing when the file has no such group (every contact Signorini–Coulomb).
+struct RecordedLaws {
+  LawTable laws;
+  std::vector<int> law_index;
+};
+
+std::optional<RecordedLaws> read_laws(const FclibReader& file, std::int64_t contacts) {
+  if (!file.has("/delassus_laws")) return std::nullopt;
+  const std::int64_t version = file.read_integer("/delassus_laws/format_version");
+  if (version != laws_format_version)
+    file.fail("/delassus_laws/format_version = " + str(version) + " is not allowed; must be " +
+              str(laws_format_version));
+  std::vector<std::string> names;
+  std::istringstream words(file.read_string("/delassus_laws/law_names"));
+  for (std::string word; words >> word;) names.push_back(word);
+  if (names.empty()) file.fail("/delassus_laws/law_names is missing or empty");
+  const std::int64_t count = file.read_integer("/delassus_laws/count");
+  if (count < 1 || count > max_size)
+    file.fail("/delassus_laws/count = " + str(count) + " is not allowed; must be in [1, " +
+              str(max_size) + "]");
+  const std::vector<std::int64_t> kinds = file.read_integers(
+      "/delassus_laws/kind", count, "count = " + str(count) + " (one per law)", true);
+  std::int64_t total = 0;
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    const std::string at = "/delassus_laws/kind[" + str(static_cast<std::int64_t>(k)) + "] = ";
+    if (kinds[k] < 0 || kinds[k] >= static_cast<std::int64_t>(names.size()))
+      file.fail(at + str(kinds[k]) + " is not allowed; must index /delassus_laws/law_names (0 to " +
+                str(static_cast<std::int64_t>(names.size()) - 1) + ")");
+    try {
+      total += static_cast<std::int64_t>(recorded_value_count(names[kinds[k]]));
+    } catch (const std::invalid_argument& unknown) {
+      file.fail(at + str(kinds[k]) + ": " + unknown.what());
+    }
+  }
+  const std::vector<double> values =
+      file.read_vector("/delassus_laws/values", total,
+                       str(total) + " (the values of the laws of /delassus_laws/kind)");
+  const std::vector<std::int64_t> index =
+      file.read_integers("/delassus_laws/law_index", contacts,
+                         "m / spacedim = " + str(contacts) + " (one per contact)", true);
+  RecordedLaws recorded;
+  recorded.laws.reserve(kinds.size());
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    const std::string& name = names[kinds[k]];
+    const std::size_t length = recorded_value_count(name);
+    try {
+      recorded.laws.push_back(law_from_record(name, std::span(values).subspan(offset, length)));
+    } catch (const std::invalid_argument& refused) {
+      file.fail("/delassus_laws law " + str(static_cast<std::int64_t>(k)) + " (" + name +
+                "): " + refused.what());
+    }
+    offset += length;
+  }
+  recorded.law_index.reserve(index.size());
+  for (std::size_t alpha = 0; alpha < index.size(); ++alpha) {
+    if (index[alpha] < 0 || index[alpha] >= count)
+      file.fail("/delassus_laws/law_index[" + str(static_cast<std::int64_t>(alpha)) + "] = " +
+                str(index[alpha]) + " is not allowed; must be in [0, " + str(count - 1) + "]");
+    recorded.law_index.push_back(static_cast<int>(index[alpha]));
+  }
+  return recorded;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -689,8 +764,56 @@ FclibMatrix fclib_matrix(const ContactProblem& problem, FclibMatrixFormat format
   return result;
 }
 
+// The /delassus_laws extension, written only when some law is not Signorini–Coulomb (so plain
+// friction problems stay plain fclib files). Recorded before the file is opened: a law that
+// cannot be recorded leaves nothing behind.
+struct LawsExtension {
+  std::string names;
+  std::vector<int> kinds;
+  std::vector<double> values;
+  std::vector<int> law_index;
+};
+
+std::optional<LawsExtension> laws_extension(const ContactProblem& problem,
+                                            const std::string& path) {
+  const LawTable& laws = problem.laws();
+  const bool coulomb_only = std::all_of(laws.begin(), laws.end(), [](const auto& law) {
+    return law->name() == "signorini_coulomb_2d" || law->name() == "signorini_coulomb_3d";
+  });
+  if (coulomb_only) return std::nullopt;
+  LawsExtension extension;
+  const std::span<const std::string_view> names = recorded_law_names();
+  for (const std::string_view name : names) {
+    if (!extension.names.empty()) extension.names += ' ';
+    extension.names.append(name);
+  }
+  for (const auto& law : laws) {
+    LawRecord record;
+    try {
+      record = law_record(*law);
+    } catch (const std::invalid_argument& refused) {
+      throw Error("cannot write fclib file '" + path + "': " + refused.what());
+    }
+    const auto kind = std::find(names.begin(), names.end(), record.name) - names.begin();
+    extension.kinds.push_back(static_cast<int>(kind));
+    extension.values.insert(extension.values.end(), record.values.begin(), record.values.end());
+  }
+  extension.law_index.assign(problem.law_index().begin(), problem.law_index().end());
+  return extension;
+}
+
+void write_laws(FclibWriter& file, const LawsExtension& extension) {
+  file.group("/delassus_laws");
+  file.integer("/delassus_laws/format_version", laws_format_version);
+  file.string("/delassus_laws/law_names", extension.names);
+  file.integer("/delassus_laws/count", static_cast<int>(extension.kinds.size()));
+  file.integers("/delassus_laws/kind", extension.kinds);
+  file.reals("/delassus_laws/values", extension.values);
+  file.integers("/delassus_laws/law_index", extension.law_index);
+}
+
 void write_local_file(FclibWriter& file, const ContactProblem& problem, const FclibMatrix& w,
-                      const FclibSolution* solution) {
+                      const LawsExtension* laws, const FclibSolution* solution) {
   const int m = static_cast<int>(problem.size());
   const int stored = static_cast<int>(w.x.size());
   file.group("/fclib_local");
@@ -713,6 +836,7 @@ void write_local_file(FclibWriter& file, const ContactProblem& problem, const Fc
       file.string("/fclib_local/info/description", problem.description);
     if (!problem.math_info.empty()) file.string("/fclib_local/info/math_info", problem.math_info);
   }
+  if (laws != nullptr) write_laws(file, *laws);
   if (solution != nullptr) {
     file.group("/solution");
     file.reals("/solution/r", solution->impulse);
@@ -743,12 +867,14 @@ ContactProblem read_fclib_problem(const std::string& path) {
   std::string title = file.read_string("/fclib_local/info/title");
   std::string description = file.read_string("/fclib_local/info/description");
   std::string math_info = file.read_string("/fclib_local/info/math_info");
+  std::optional<RecordedLaws> laws = read_laws(file, contacts);
 
   try {
     ContactProblem problem(sizes.spacedim,
                            make_delassus_matrix(w, static_cast<PetscInt>(sizes.m), sizes.spacedim),
                            make_vector(q, sizes.spacedim), std::move(mu));
     if (has_guess) problem.set_initial_guess(make_vector(guess, sizes.spacedim));
+    if (laws) problem.set_laws(std::move(laws->laws), std::move(laws->law_index));
     problem.title = std::move(title);
     problem.description = std::move(description);
     problem.math_info = std::move(math_info);
@@ -798,10 +924,11 @@ void write_fclib_problem(const std::string& path, const ContactProblem& problem,
                     std::to_string(m) + " unknowns");
   }
   const FclibMatrix w = fclib_matrix(problem, format, path);
+  const std::optional<LawsExtension> laws = laws_extension(problem, path);
 
   write_atomically(path, "fclib file", [&](const std::string& temporary) {
     FclibWriter file(path, temporary);
-    write_local_file(file, problem, w, solution);
+    write_local_file(file, problem, w, laws ? &*laws : nullptr, solution);
   });
 }
 

@@ -2,6 +2,9 @@
 // the data files of ../shared/data/fclib, and one clear error for each defect a file can have.
 
 #include "hdf5_dataset.hpp"
+#include "laws/cohesive_contact_law.hpp"
+#include "laws/cohesive_zone_law.hpp"
+#include "laws/law_record.hpp"
 #include "shared_data.hpp"
 #include "solvers/error.hpp"
 #include "solvers/fclib_file.hpp"
@@ -228,6 +231,16 @@ struct RawProblem {
   bool declared_chunked = false;
   std::string title = "raw problem", description = "written by test_fclib_file", math_info;
   std::vector<double> guess_r, guess_u, solution_r, solution_u;
+  // With `laws`, a /delassus_laws group (solvers/fclib_file.hpp): contact 0 Signorini–Coulomb,
+  // contact 1 the cohesive contact law γ = 0.5, d_w = 0.1, μ = 0.7, h = 0.01.
+  bool laws = false;
+  int laws_version = 1;
+  std::string law_names =
+      "signorini_coulomb_2d signorini_coulomb_3d cohesive_contact_2d cohesive_zone_2d";
+  int law_count = 2;
+  std::vector<int> law_kind = {0, 2};
+  std::vector<double> law_values = {0.5, 0.1, 0.7, 0.01};
+  std::vector<int> law_index = {0, 1};
 
   void write(const std::string& path) const {
     RawFile file(path);
@@ -277,6 +290,15 @@ struct RawProblem {
       file.reals("/solution/r", solution_r);
       file.reals("/solution/u", solution_u);
     }
+    if (laws) {
+      file.group("/delassus_laws");
+      file.int_one("/delassus_laws/format_version", laws_version);
+      file.fixed_string("/delassus_laws/law_names", law_names);
+      file.int_one("/delassus_laws/count", law_count);
+      file.ints("/delassus_laws/kind", law_kind);
+      file.reals("/delassus_laws/values", law_values);
+      file.ints("/delassus_laws/law_index", law_index);
+    }
   }
 };
 
@@ -292,6 +314,15 @@ std::vector<int> raw_ints(const std::string& path, const std::string& name) {
 // reader and the writer was closed, on success and on error alike.
 ssize_t open_hdf5_objects() {
   return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+}
+
+// Writes `raw` at `path` and requires the reader's one-line Error naming the file and `culprit`,
+// with every HDF5 handle closed afterwards.
+void require_refused(const RawProblem& raw, const std::string& path, const std::string& culprit) {
+  raw.write(path);
+  REQUIRE_FCLIB_ERROR(read_fclib_problem(path), culprit);
+  REQUIRE_FCLIB_ERROR(read_fclib_problem(path), "problem file '" + path + "': ");
+  CHECK(open_hdf5_objects() == 0);
 }
 
 }  // namespace
@@ -644,10 +675,7 @@ TEST_CASE("fclib refuses sizes that do not agree", "[fclib]") {
     raw.guess_u = {1, 2, 3};
     culprit = "/guesses/1/r has 3 entries; it must have m = 4";
   }
-  raw.write(path);
-  REQUIRE_FCLIB_ERROR(read_fclib_problem(path), culprit);
-  REQUIRE_FCLIB_ERROR(read_fclib_problem(path), "problem file '" + path + "': ");
-  CHECK(open_hdf5_objects() == 0);
+  require_refused(raw, path, culprit);
 }
 
 TEST_CASE("fclib refuses a file declaring 10^9 rows it does not hold, quickly", "[fclib]") {
@@ -749,4 +777,149 @@ TEST_CASE("fclib writer leaves nothing behind when it fails", "[fclib]") {
     CHECK(directory.entry_count() == 1);  // only the directory itself
   }
   CHECK(open_hdf5_objects() == 0);
+}
+
+TEST_CASE("fclib round trip keeps each contact's law and its state exactly", "[fclib][laws]") {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("laws.hdf5");
+  // Three contacts: Signorini–Coulomb (μ 0.3), a cohesive contact (μ 0), a bond (μ 0.2) whose
+  // state has full-precision values.
+  ContactProblem original = random_problem(2, 3, 77u);
+  const std::vector<double> mu = {0.3, 0.0, 0.2};
+  ContactProblem problem =
+      problem_of(2, entries_of(original.delassus()), vector_values(original.free_velocity()), mu);
+  CohesiveZoneParameters bond;
+  bond.normal_stiffness = 1.0 / 3.0;
+  bond.tangential_stiffness = 2.0 / 7.0;
+  bond.decohesion_energy = 1e-2;
+  bond.viscosity = 0.0;
+  bond.friction = 0.2;
+  bond.breaking_adhesion = 1e-3;
+  CohesiveBondStep state;
+  state.adhesion = 0.123456789012345;
+  state.area = 187.5;
+  state.predicted_jump = Eigen::Vector2d(1.0 / 11.0, -3.0 / 13.0);
+  state.jump_rate = 1e-4;
+  state.time_step = 1e-4;
+  const LawTable table = {
+      ContactProblem::signorini_coulomb(2),
+      std::make_shared<const CohesiveContactLaw2D>(CohesiveContactParameters{1e4, 0.05, 0.0}, 1e-4),
+      std::make_shared<const CohesiveZoneLaw2D>(bond, state)};
+  problem.set_laws(table, {0, 1, 2});
+  problem.validate();
+  write_fclib_problem(path, problem);
+
+  const ContactProblem read = read_fclib_problem(path);
+  REQUIRE(read.contacts() == 3);
+  std::mt19937 generator(5);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  for (PetscInt alpha = 0; alpha < 3; ++alpha) {
+    CAPTURE(alpha);
+    CHECK(read.law(alpha).name() == problem.law(alpha).name());
+    CHECK(law_record(read.law(alpha)).values == law_record(problem.law(alpha)).values);
+    // The same law: residuals and Jacobians agree bit for bit at random points.
+    for (int trial = 0; trial < 5; ++trial) {
+      const double r[2] = {value(generator), value(generator)};
+      const double u[2] = {value(generator), value(generator)};
+      const double rho[2] = {0.7, 1.3};
+      double phi_a[2], phi_b[2], a_a[4], a_b[4], b_a[4], b_b[4];
+      problem.law(alpha).alart_curnier(r, u, mu[alpha], rho, phi_a, a_a, b_a);
+      read.law(alpha).alart_curnier(r, u, mu[alpha], rho, phi_b, a_b, b_b);
+      CHECK(std::vector<double>(phi_a, phi_a + 2) == std::vector<double>(phi_b, phi_b + 2));
+      CHECK(std::vector<double>(a_a, a_a + 4) == std::vector<double>(a_b, a_b + 4));
+      CHECK(std::vector<double>(b_a, b_a + 4) == std::vector<double>(b_b, b_b + 4));
+    }
+  }
+  CHECK(raw_ints(path, "/delassus_laws/law_index") == std::vector<int>{0, 1, 2});
+  CHECK(raw_ints(path, "/delassus_laws/kind") == std::vector<int>{0, 2, 3});
+  CHECK(open_hdf5_objects() == 0);
+
+  // A problem of Signorini–Coulomb contacts only stays a plain fclib file.
+  const std::string plain = directory.file("plain.hdf5");
+  write_fclib_problem(plain, original);
+  Hdf5ErrorSilence silence;
+  const Hdf5Handle file = hdf5_file_handle(H5Fopen(plain.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  REQUIRE(file);
+  CHECK(H5Lexists(file.get(), "/delassus_laws", H5P_DEFAULT) == 0);
+}
+
+TEST_CASE("fclib reads a hand-written /delassus_laws group", "[fclib][laws]") {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("raw_laws.hdf5");
+  RawProblem raw;
+  raw.laws = true;
+  raw.write(path);
+  const ContactProblem read = read_fclib_problem(path);
+  CHECK(read.law(0).name() == "signorini_coulomb_2d");
+  REQUIRE(read.law(1).name() == "cohesive_contact_2d");
+  const auto& cohesive = dynamic_cast<const CohesiveContactLaw2D&>(read.law(1));
+  CHECK(cohesive.parameters().force == 0.5);
+  CHECK(cohesive.parameters().distance == 0.1);
+  CHECK(cohesive.impulse_shift() == 0.5 * 0.01);
+}
+
+TEST_CASE("fclib refuses /delassus_laws defects by name", "[fclib][laws]") {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("broken_laws.hdf5");
+  RawProblem raw;
+  raw.laws = true;
+  std::string culprit;
+  SECTION("format version") {
+    raw.laws_version = 2;
+    culprit = "/delassus_laws/format_version = 2 is not allowed; must be 1";
+  }
+  SECTION("no names") {
+    raw.law_names = " ";
+    culprit = "/delassus_laws/law_names is missing or empty";
+  }
+  SECTION("count 0") {
+    raw.law_count = 0;
+    culprit = "/delassus_laws/count = 0 is not allowed";
+  }
+  SECTION("kind of the wrong length") {
+    raw.law_kind = {0};
+    culprit = "/delassus_laws/kind has 1 entries; it must have count = 2 (one per law)";
+  }
+  SECTION("kind out of range") {
+    raw.law_kind = {0, 4};
+    culprit = "/delassus_laws/kind[1] = 4 is not allowed; must index /delassus_laws/law_names";
+  }
+  SECTION("unknown law name") {
+    raw.law_names = "signorini_coulomb_2d magic_glue";
+    raw.law_kind = {0, 1};
+    culprit =
+        "/delassus_laws/kind[1] = 1: law 'magic_glue' is not known; known laws: "
+        "signorini_coulomb_2d";
+  }
+  SECTION("values of the wrong count") {
+    raw.law_values = {0.5, 0.1, 0.7};
+    culprit = "/delassus_laws/values has 3 entries; it must have 4";
+  }
+  SECTION("a value the law refuses") {
+    raw.law_values = {-0.5, 0.1, 0.7, 0.01};
+    culprit = "/delassus_laws law 1 (cohesive_contact_2d): force = -0.5";
+  }
+  SECTION("law index out of range") {
+    raw.law_index = {0, 2};
+    culprit = "/delassus_laws/law_index[1] = 2 is not allowed; must be in [0, 1]";
+  }
+  SECTION("law index of the wrong length") {
+    raw.law_index = {0, 1, 1};
+    culprit = "/delassus_laws/law_index has 3 entries; it must have m / spacedim = 2";
+  }
+  SECTION("mu that is not the law's") {
+    raw.mu = {0.3, 0.6};
+    culprit = "must equal the law's parameter friction";
+  }
+  require_refused(raw, path, culprit);
+}
+
+TEST_CASE("law records rebuild every recordable law and refuse the rest", "[laws]") {
+  CHECK(recorded_value_count("cohesive_zone_2d") == 12);
+  CHECK(recorded_value_count("signorini_coulomb_3d") == 0);
+  CHECK_THROWS_WITH(recorded_value_count("glue"), Catch::Contains("law 'glue' is not known"));
+  CHECK_THROWS_WITH(law_from_record("cohesive_contact_2d", std::vector<double>{1.0}),
+                    Catch::Contains("law 'cohesive_contact_2d' has 1 values; it must have 4"));
+  CHECK(law_from_record("signorini_coulomb_3d", {})->dimension() == 3);
+  CHECK(law_record(*ContactProblem::signorini_coulomb(2)).values.empty());
 }

@@ -190,6 +190,42 @@ TEST_CASE("problems dumped from a packing reload scoring the run's error and re-
   }
 }
 
+TEST_CASE("problems dumped from a wear run reload with their bonds and cohesive laws",
+          "[wear][run_files]") {
+  // The dump must be the problem the run solved: its stored r scores the run's error under the
+  // file's laws (a dump that lost them scored 4.6e-3 against the run's 1e-8), and any strategy
+  // re-solves it.
+  const auto directory = scratch_directory("wear_dumps");
+  const std::string prefix = (directory / "wear").string();
+  const std::string output = (directory / "wear.h5").string();
+  const CommandResult run = run_cli(
+      "run -scene wear -steps 20 -wear_settle_steps 30 -wear_figures 0 "
+      "-cs_dump_steps 10:20:10 -cs_dump_prefix " +
+      prefix + " -output " + output);
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK_THAT(run.output, Contains("wrote 2 contact problems"));
+  const std::vector<double> errors = read_series(output, "/steps/error");
+  REQUIRE(errors.size() == 20);
+  for (const int step : {10, 20}) {
+    const std::string file = prefix + "-" + std::to_string(step) + ".hdf5";
+    CHECK(testing::read_dataset<int>(file, "/delassus_laws/format_version") == std::vector<int>{1});
+    const CommandResult score = run_cli("solve -problem " + file + " -score_solution");
+    INFO(score.output);
+    REQUIRE(score.status == 0);
+    const double scored = field(score.output, "error");
+    CHECK(scored <= 1e-8);
+    if (errors[step - 1] > 1e-13) CHECK_THAT(scored, WithinRel(errors[step - 1], 1e-3));
+    for (const char* strategy : {"nsn", "nsgs", "vi"}) {
+      const CommandResult resolve = run_cli("solve -problem " + file + " -cs_type " + strategy +
+                                            " -cs_tol 1e-9 -cs_max_time 60");
+      INFO(resolve.output);
+      CHECK(resolve.status == 0);
+      CHECK(field(resolve.output, "error") <= 1e-9);
+    }
+  }
+}
+
 TEST_CASE("two runs with the same options write identical datasets", "[run_files][determinism]") {
   // Everything but the wall-clock columns (seconds_*) must be bit-identical: positions,
   // velocities, contact counts, iterations, errors, the wear measures.
