@@ -52,6 +52,18 @@ struct Source {
 
 }  // namespace
 
+void refuse_crashing_tokens(const std::vector<std::string>& tokens, const std::string& origin) {
+  for (std::size_t k = 0; k < tokens.size(); ++k) {
+    const std::string& token = tokens[k];
+    const bool is_a_value = k > 0 && token[0] != '-' && tokens[k - 1][0] == '-';
+    refuse_unclosed_substitution(token,
+                                 origin + (is_a_value ? ", value of option " + tokens[k - 1] : ""));
+    if (k + 1 == tokens.size() && strcasecmp(token.c_str(), "-prefix_push") == 0)
+      throw Error(origin + ": option " + token +
+                  " has no value; it needs a prefix (a letter first, no leading '-')");
+  }
+}
+
 void check_petsc_arguments(int count, const char* const* arguments) {
   std::deque<Source> sources;
   sources.push_back({"command line", {arguments, arguments + count}});
@@ -73,14 +85,9 @@ void check_petsc_arguments(int count, const char* const* arguments) {
   while (!sources.empty()) {
     const Source source = sources.front();
     sources.pop_front();
-    for (std::size_t k = 0; k < source.tokens.size(); ++k) {
-      const std::string& token = source.tokens[k];
-      const bool is_a_value = k > 0 && token[0] != '-' && source.tokens[k - 1][0] == '-';
-      refuse_unclosed_substitution(
-          token, source.origin + (is_a_value ? ", value of option " + source.tokens[k - 1] : ""));
-      if (names_an_options_file(source.tokens[k]) && k + 1 < source.tokens.size())
-        add_file(source.tokens[k + 1]);
-    }
+    refuse_crashing_tokens(source.tokens, source.origin);
+    for (std::size_t k = 0; k + 1 < source.tokens.size(); ++k)
+      if (names_an_options_file(source.tokens[k])) add_file(source.tokens[k + 1]);
   }
 }
 

@@ -6,11 +6,19 @@
 // it.
 
 #include <string>
+#include <vector>
 
 namespace delassus {
 
 // Throws Error naming `origin` and `token` when `token` holds a "${" with no "}" after it.
 void refuse_unclosed_substitution(const std::string& token, const std::string& origin);
+
+// Throws Error naming `origin` at the first of `tokens` (one source's options, in order) that
+// PETSc 3.18 cannot read without crashing: a "${" with no "}" after it, or -prefix_push as the
+// last token (PetscOptionsInsertString then passes a null prefix to PetscOptionsPrefixPush,
+// which dereferences it once a prefix was pushed before: SIGSEGV from PETSC_OPTIONS or an
+// options file).
+void refuse_crashing_tokens(const std::vector<std::string>& tokens, const std::string& origin);
 
 // Checks every argument PETSc will read: `arguments` (argv without the program name), the
 // PETSC_OPTIONS environment variable, the petscrc files PETSc reads by default, and, one file

@@ -178,6 +178,18 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
                      "options file " + nested.string() + ", value of option -log_view: ':${Y'"});
   }
 
+  // PETSc 3.18 dies of SIGSEGV on a second -prefix_push without a prefix in an options file
+  // or PETSC_OPTIONS (found by options_fuzzer).
+  {
+    const fs::path pushed = directory / "prefix-push.opts";
+    std::ofstream(pushed) << "-prefix_push a_\n-prefix_push\n";
+    cases.push_back({"run -scene drop -steps 1 -options_file " + pushed.string(),
+                     "options file " + pushed.string() +
+                         ": option -prefix_push has no value; it needs a prefix"});
+  }
+  cases.push_back({"run -scene drop -steps 1 -prefix_push a_ -PREFIX_PUSH",
+                   "command line: option -PREFIX_PUSH has no value"});
+
   for (const Case& test : cases) {
     CAPTURE(test.arguments);
     const CommandResult result = run_cli(test.arguments);
@@ -188,12 +200,16 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
                Catch::StartsWith("delassus: error: ") && Catch::Contains(test.expected));
   }
   // The environment PETSc reads its options from, inherited by the child.
-  setenv("PETSC_OPTIONS", "-log_view :${Z", 1);
-  const CommandResult from_environment = run_cli("run -scene drop -steps 1");
-  unsetenv("PETSC_OPTIONS");
-  CHECK(from_environment.status == 1);
-  CHECK_THAT(from_environment.output,
-             Catch::Contains("PETSC_OPTIONS, value of option -log_view: ':${Z' has '${'"));
+  for (const auto& [environment, expected] :
+       {std::pair{"-log_view :${Z", "PETSC_OPTIONS, value of option -log_view: ':${Z' has '${'"},
+        std::pair{"-prefix_push a_ -prefix_push",
+                  "PETSC_OPTIONS: option -prefix_push has no value"}}) {
+    setenv("PETSC_OPTIONS", environment, 1);
+    const CommandResult from_environment = run_cli("run -scene drop -steps 1");
+    unsetenv("PETSC_OPTIONS");
+    CHECK(from_environment.status == 1);
+    CHECK_THAT(from_environment.output, Catch::Contains(expected));
+  }
 }
 
 TEST_CASE("a global fclib problem is refused with a clear error", "[cli]") {

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -27,11 +28,12 @@ bool reads_a_file(const std::string& token) {
   return strncasecmp(token.c_str(), "-options_file", 13) == 0;
 }
 
-// The input's tokens joined by single spaces, as a shell would pass them.
-std::string command_line(const std::uint8_t* data, std::size_t size) {
-  std::string line, token;
+// The input's tokens, as a shell would pass them.
+std::vector<std::string> command_tokens(const std::uint8_t* data, std::size_t size) {
+  std::vector<std::string> tokens;
+  std::string token;
   const auto finish_token = [&] {
-    if (!token.empty() && !reads_a_file(token)) line += (line.empty() ? "" : " ") + token;
+    if (!token.empty() && !reads_a_file(token)) tokens.push_back(token);
     token.clear();
   };
   for (std::size_t k = 0; k < size; ++k) {
@@ -41,7 +43,7 @@ std::string command_line(const std::uint8_t* data, std::size_t size) {
       token += static_cast<char>(data[k]);
   }
   finish_token();
-  return line;
+  return tokens;
 }
 
 }  // namespace
@@ -52,13 +54,15 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string line = command_line(data, size);
+  const std::vector<std::string> tokens = command_tokens(data, size);
   // What the delassus program refuses before PetscInitialize never reaches PETSc's parser.
   try {
-    delassus::refuse_unclosed_substitution(line, "fuzzed options");
+    delassus::refuse_crashing_tokens(tokens, "fuzzed options");
   } catch (const delassus::Error&) {
     return 0;
   }
+  std::string line;
+  for (const std::string& token : tokens) line += (line.empty() ? "" : " ") + token;
   PetscOptions options = nullptr;
   if (PetscOptionsCreate(&options) != 0) return 0;
   if (PetscOptionsPush(options) == 0) {
