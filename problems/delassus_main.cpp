@@ -5,6 +5,7 @@
 // Errors print one line "delassus: error: …" and exit with status 1; a solve that does not
 // converge exits with status 2.
 
+#include "problems/blas_threads.hpp"
 #include "problems/commands.hpp"
 #include "solvers/error.hpp"
 #include "solvers/petsc_argument_check.hpp"
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "delassus: error: %s\n", error.what());
     return 1;
   }
+  delassus::use_one_blas_thread_unless_asked();
   if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, usage) != 0) return 1;
   // Errors come back to us as codes; we print one line instead of PETSc's traceback.
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
