@@ -14,6 +14,13 @@ down), then prints the numbers behind each of the paper's findings and whether i
     tools/wear_geometry_study.py [--delassus build/delassus] [--out DIR] [-- extra run options]
     tools/wear_geometry_study.py --print-commands [...]   # the runs, to start them in parallel
     tools/wear_geometry_study.py --reuse [...]            # then the checks on their files
+    tools/wear_geometry_study.py --seeds 1,2,3 [...]      # an ensemble: each geometry per seed
+
+A run breaks its bonds one by one and is chaotic: the default run's damage at 0.15 us moves from
+0.53 to 0.41 when only the sparse LU package changes. One run per geometry cannot rank them, so
+with --seeds each geometry is run on several depositions (-wear_seed) and the checks are also made
+on the ensemble: mean and standard deviation per geometry, the ranking in each seed, and whether
+the mean differences exceed their standard errors.
 """
 
 import argparse
@@ -27,19 +34,26 @@ import numpy as np
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
 
-def command_of(delassus, geometry, out, extra):
+def output_of(out, geometry, seed):
+    name = f"geometry-{geometry}.h5" if seed is None else f"geometry-{geometry}-seed-{seed}.h5"
+    return os.path.join(out, name)
+
+
+def command_of(delassus, geometry, out, extra, seed=None):
     options_file = os.path.join(os.path.dirname(__file__), "..", "problems", "wear", "paper",
                                 f"fig08-11-geometry-{geometry}.opts")
+    seeded = [] if seed is None else ["-wear_seed", str(seed)]
     return [delassus, "run", "-scene", "wear", "-options_file", options_file] + SCALED + \
-        extra + ["-output", os.path.join(out, f"geometry-{geometry}.h5")]
+        extra + seeded + ["-wear_figures", "0"] * (seed is not None) + \
+        ["-output", output_of(out, geometry, seed)]
 
 
-def run(delassus, geometry, out, extra, reuse=False):
-    path = os.path.join(out, f"geometry-{geometry}.h5")
+def run(delassus, geometry, out, extra, reuse=False, seed=None):
+    path = output_of(out, geometry, seed)
     if reuse:  # the runs were made before (e.g. in parallel, with the same options)
         with h5py.File(path) as f:
             return {key: f["scene"][key][:] for key in f["scene"]}
-    command = command_of(delassus, geometry, out, extra)
+    command = command_of(delassus, geometry, out, extra, seed)
     print("$", " ".join(command), flush=True)
     done = subprocess.run(command, capture_output=True, text=True)
     summary = [line for line in done.stdout.splitlines() if not line.startswith("  step")]
@@ -50,23 +64,8 @@ def run(delassus, geometry, out, extra, reuse=False):
         return {key: f["scene"][key][:] for key in f["scene"]}
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--delassus", default="build/delassus")
-    parser.add_argument("--out", default="wear-study")
-    parser.add_argument("--reuse", action="store_true",
-                        help="read DIR/geometry-G.h5 of earlier runs instead of running")
-    parser.add_argument("--print-commands", action="store_true",
-                        help="print the three run commands (to run them in parallel) and stop")
-    parser.add_argument("extra", nargs="*")
-    args = parser.parse_args()
-    os.makedirs(args.out, exist_ok=True)
-    if args.print_commands:
-        for g in (1, 2, 3):
-            print(" ".join(command_of(args.delassus, g, args.out, args.extra)))
-        return
-    series = {g: run(args.delassus, g, args.out, args.extra, args.reuse) for g in (1, 2, 3)}
-
+def check(series):
+    """Prints the table of one set of three runs and the checks; returns the final values."""
     print("\ngeometry  damage  mm      mi      ii      growth(1st half)  growth(last qtr)  "
           "mu(last qtr)  mu(first 10%)  qp1(first 10%)  qp3(last qtr)  third-body um")
     final = {}
@@ -111,6 +110,75 @@ def main():
     print()
     for text, ok in checks:
         print(("holds     " if ok else "DOES NOT  ") + text)
+    return {g: {"damage": s["damage"][-1], "mm": s["damage_matrix"][-1],
+                "mi": s["damage_interface"][-1], "ii": s["damage_inclusion"][-1],
+                "mu": np.nanmean(s["friction"][3 * len(s["friction"]) // 4:])}
+            for g, s in series.items()}
+
+
+def check_ensemble(finals):
+    """finals: {seed: {geometry: {quantity: value}}}. Mean, standard deviation, ranking per seed."""
+    seeds = sorted(finals)
+    print(f"\nensemble of {len(seeds)} depositions (seeds {', '.join(map(str, seeds))}): "
+          "mean +- standard deviation at the end")
+    print("geometry  damage           mm               mi               ii               mu(last qtr)")
+    stats = {}
+    for g in (1, 2, 3):
+        row = {}
+        for q in ("damage", "mm", "mi", "ii", "mu"):
+            values = np.array([finals[s][g][q] for s in seeds])
+            row[q] = (values.mean(), values.std(ddof=1) if len(values) > 1 else 0.0)
+        stats[g] = row
+        print(f"G{g}        " + "  ".join(f"{row[q][0]:.4f} +- {row[q][1]:.4f}"
+                                          for q in ("damage", "mm", "mi", "ii", "mu")))
+    ranked = sum(finals[s][2]["damage"] < finals[s][1]["damage"] < finals[s][3]["damage"]
+                 for s in seeds)
+    print(f"\nG2 < G1 < G3 in {ranked} of {len(seeds)} seeds")
+    n = len(seeds)
+    for a, b in ((2, 1), (1, 3), (2, 3)):
+        difference = stats[b]["damage"][0] - stats[a]["damage"][0]
+        error = np.hypot(stats[a]["damage"][1], stats[b]["damage"][1]) / np.sqrt(n)
+        verdict = "significant" if abs(difference) > 2 * error else "within 2 standard errors"
+        print(f"damage(G{b}) - damage(G{a}) = {difference:+.4f} +- {error:.4f} ({verdict})")
+    mm_most = all(finals[s][g]["mm"] >= finals[s][g]["mi"] for s in seeds for g in (1, 2, 3))
+    ii_least = all(finals[s][g]["ii"] < min(finals[s][g]["mm"], finals[s][g]["mi"])
+                   for s in seeds for g in (1, 2, 3))
+    print(("holds     " if ii_least else "DOES NOT  ") + "3a. inclusion-inclusion least, every run")
+    print(("holds     " if mm_most else "DOES NOT  ") + "3b. matrix-matrix most, every run")
+    means = [stats[g]["mu"][0] for g in (1, 2, 3)]
+    spread = (max(means) - min(means)) / np.mean(means)
+    print(("holds     " if spread < 0.2 else "DOES NOT  ") +
+          f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--delassus", default="build/delassus")
+    parser.add_argument("--out", default="wear-study")
+    parser.add_argument("--reuse", action="store_true",
+                        help="read DIR/geometry-G.h5 of earlier runs instead of running")
+    parser.add_argument("--print-commands", action="store_true",
+                        help="print the three run commands (to run them in parallel) and stop")
+    parser.add_argument("--seeds", default="",
+                        help="comma-separated deposition seeds: an ensemble of 3 runs per seed")
+    parser.add_argument("extra", nargs="*")
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    seeds = [int(s) for s in args.seeds.split(",") if s] or [None]
+    if args.print_commands:
+        for seed in seeds:
+            for g in (1, 2, 3):
+                print(" ".join(command_of(args.delassus, g, args.out, args.extra, seed)))
+        return
+    finals = {}
+    for seed in seeds:
+        if seed is not None:
+            print(f"\n=== seed {seed}")
+        series = {g: run(args.delassus, g, args.out, args.extra, args.reuse, seed)
+                  for g in (1, 2, 3)}
+        finals[seed] = check(series)
+    if seeds != [None]:
+        check_ensemble(finals)
 
 
 if __name__ == "__main__":
