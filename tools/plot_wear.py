@@ -58,8 +58,11 @@ def main():
         if key in scene:
             bottom.plot(time, scene[key], style, lw=0.8, alpha=0.8, label=label)
     # q/p of a set that carries almost no pressure (a first third-body disc) is huge and
-    # meaningless: the axis is kept to the range of μ.
-    bottom.set_ylim(0.0, max(1.0, 1.2 * float(np.nanmax(scene["friction"]))))
+    # meaningless, and so is μ in the first steps, while the friction surface carries almost no
+    # normal force (2.6-9.6 for two steps at 40 x 20 µm): the axis is kept to the range of μ
+    # without its top 0.5 %.
+    steady_top = float(np.nanpercentile(scene["friction"], 99.5))
+    bottom.set_ylim(0.0, max(1.0, 1.2 * steady_top))
     bottom.set_ylabel("friction μ, q/p")
     bottom.legend(loc="upper right", fontsize=8)
     bottom.set_xlabel("time (µs)")
