@@ -165,6 +165,10 @@ TEST_CASE("bad input gets a one-line error naming the culprit", "[cli]") {
   cases.push_back({"solve -problem " + std::string(DELASSUS_SOURCE_DIR) +
                        "/tests/fuzz/corpus/fclib/overlapping-local-heap.hdf5",
                    "overlapping-local-heap.hdf5' is malformed: libhdf5 crashed reading it"});
+  // libhdf5 1.10.8 asks for 3 GB on this fuzzer input's local heap, then fails the lookup.
+  cases.push_back({"solve -problem " + std::string(DELASSUS_SOURCE_DIR) +
+                       "/tests/fuzz/corpus/fclib/local-heap-of-3-gb.hdf5",
+                   "/fclib_local/vectors/q is missing"});
   // PETSc 3.18 dies of SIGSEGV on an unclosed ${ in a file name; we refuse it first, wherever
   // it is written (single quotes keep the shell from expanding it).
   cases.push_back({"run -scene drop -steps 1 -options_file '${WORKINGDIRECTORY'",

@@ -57,11 +57,13 @@ for name in fclib lcp options; do
   # detect_leaks=0 (libFuzzer's and ASan's at exit): HDF5 and PETSc leak on their own error
   # paths (a malformed object header, an unknown -cs_nsgs_ordering value, a broken YAML
   # string; docs/reliability.md), which would stop every run in its first seconds; the leaks
-  # of our code are checked by stage 2. A crash, undefined behaviour, a hang (-timeout) or one
-  # allocation above -rss_limit_mb still fails the stage.
+  # of our code are checked by stage 2. -malloc_limit_mb above -rss_limit_mb: libhdf5 asks for
+  # the size a corrupt local heap claims (3 GB in the seed local-heap-of-3-gb.hdf5) and never
+  # touches it before the read fails; memory in use is still bounded by -rss_limit_mb. A crash,
+  # undefined behaviour, a hang (-timeout) or a resident size above 2 GB fails the stage.
   ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
     "$fuzz_dir/fuzz/${name}_fuzzer" -max_total_time="$fuzz_seconds" -timeout=25 \
-    -rss_limit_mb=2048 -detect_leaks=0 -close_fd_mask=1 -print_final_stats=1 \
+    -rss_limit_mb=2048 -malloc_limit_mb=65536 -detect_leaks=0 -close_fd_mask=1 -print_final_stats=1 \
     -artifact_prefix="$fuzz_dir/fuzz/artifacts/$name/" \
     "$fuzz_dir/fuzz/corpus/$name" "tests/fuzz/corpus/$name"
 done
