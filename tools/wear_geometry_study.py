@@ -116,6 +116,15 @@ def check(series):
             for g, s in series.items()}
 
 
+def paired_difference(values):
+    """'mean +- standard error (k of n positive; verdict)' of per-seed differences."""
+    n = len(values)
+    error = values.std(ddof=1) / np.sqrt(n) if n > 1 else float("inf")
+    verdict = "significant" if abs(values.mean()) > 2 * error else "within 2 standard errors"
+    return (f"{values.mean():+.4f} +- {error:.4f} ({(values > 0).sum()} of {n} positive; "
+            f"{verdict})")
+
+
 def check_ensemble(finals):
     """finals: {seed: {geometry: {quantity: value}}}. Mean, standard deviation, ranking per seed."""
     seeds = sorted(finals)
@@ -134,12 +143,17 @@ def check_ensemble(finals):
     ranked = sum(finals[s][2]["damage"] < finals[s][1]["damage"] < finals[s][3]["damage"]
                  for s in seeds)
     print(f"\nG2 < G1 < G3 in {ranked} of {len(seeds)} seeds")
+    # A seed gives the three geometries the same deposited and compacted discs (only the phases
+    # and so the bonds' stiffnesses differ), so the geometries are compared seed by seed: the
+    # mean of the paired differences and its standard error.
     n = len(seeds)
+    print("differences paired by deposition: mean +- standard error (positive in how many seeds)")
     for a, b in ((2, 1), (1, 3), (2, 3)):
-        difference = stats[b]["damage"][0] - stats[a]["damage"][0]
-        error = np.hypot(stats[a]["damage"][1], stats[b]["damage"][1]) / np.sqrt(n)
-        verdict = "significant" if abs(difference) > 2 * error else "within 2 standard errors"
-        print(f"damage(G{b}) - damage(G{a}) = {difference:+.4f} +- {error:.4f} ({verdict})")
+        paired = np.array([finals[s][b]["damage"] - finals[s][a]["damage"] for s in seeds])
+        print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
+    for g in (1, 2, 3):
+        paired = np.array([finals[s][g]["mm"] - finals[s][g]["mi"] for s in seeds])
+        print(f"G{g}: damage(mm) - damage(mi) = " + paired_difference(paired))
     mm_most = all(finals[s][g]["mm"] >= finals[s][g]["mi"] for s in seeds for g in (1, 2, 3))
     ii_least = all(finals[s][g]["ii"] < min(finals[s][g]["mm"], finals[s][g]["mi"])
                    for s in seeds for g in (1, 2, 3))
