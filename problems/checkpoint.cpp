@@ -3,6 +3,7 @@
 #include "solvers/atomic_write.hpp"
 #include "solvers/error.hpp"
 #include "solvers/hdf5_probe.hpp"
+#include "solvers/hdf5_writing.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -31,26 +32,13 @@ class Writer {
   }
 
   void string_attribute(hid_t object, const char* name, const std::string& text) const {
-    const Hdf5Handle type = hdf5_datatype_handle(H5Tcopy(H5T_C_S1));
-    if (!type || H5Tset_size(type.get(), text.size() + 1) < 0) fail(name);
-    const Hdf5Handle space = hdf5_dataspace_handle(H5Screate(H5S_SCALAR));
-    const Hdf5Handle attribute(
-        space ? H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT)
-              : H5I_INVALID_HID,
-        H5Aclose);
-    if (!attribute || H5Awrite(attribute.get(), type.get(), text.c_str()) < 0)
-      fail(std::string("attribute ") + name);
+    if (!write_hdf5_string_attribute(object, name, text)) fail(std::string("attribute ") + name);
   }
 
   template <typename Value>
   void scalar_attribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
                         Value value) const {
-    const Hdf5Handle space = hdf5_dataspace_handle(H5Screate(H5S_SCALAR));
-    const Hdf5Handle attribute(
-        space ? H5Acreate2(object, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT)
-              : H5I_INVALID_HID,
-        H5Aclose);
-    if (!attribute || H5Awrite(attribute.get(), memory_type, &value) < 0)
+    if (!write_hdf5_scalar_attribute(object, name, file_type, memory_type, &value))
       fail(std::string("attribute ") + name);
   }
 
@@ -71,15 +59,7 @@ class Writer {
  private:
   void array(hid_t group, const char* name, hid_t file_type, hid_t memory_type, std::size_t rows,
              std::size_t columns, const void* values) const {
-    const hsize_t extent[2] = {rows, columns};
-    const Hdf5Handle space =
-        hdf5_dataspace_handle(H5Screate_simple(columns == 0 ? 1 : 2, extent, nullptr));
-    const Hdf5Handle dataset =
-        hdf5_dataset_handle(space ? H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT,
-                                               H5P_DEFAULT, H5P_DEFAULT)
-                                  : H5I_INVALID_HID);
-    if (!dataset || (rows > 0 && H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                          values) < 0))
+    if (!write_hdf5_array(group, name, file_type, memory_type, rows, columns, values))
       fail(std::string("dataset ") + name);
   }
 

@@ -4,6 +4,7 @@
 
 #include "solvers/atomic_write.hpp"
 #include "solvers/error.hpp"
+#include "solvers/hdf5_writing.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -48,35 +49,16 @@ constexpr IntegerColumn kIntegerColumns[] = {
   throw Error("cannot write run output '" + path + "': " + what);
 }
 
-Hdf5Handle fixed_string_type(std::size_t bytes) {
-  Hdf5Handle type = hdf5_datatype_handle(H5Tcopy(H5T_C_S1));
-  if (!type || H5Tset_size(type.get(), bytes) < 0 ||
-      H5Tset_strpad(type.get(), H5T_STR_NULLTERM) < 0)
-    return {};
-  return type;
-}
-
 void string_attribute(const std::string& path, hid_t object, const char* name,
                       const std::string& text) {
-  const Hdf5Handle type = fixed_string_type(text.size() + 1);
-  const Hdf5Handle space = hdf5_dataspace_handle(H5Screate(H5S_SCALAR));
-  const Hdf5Handle attribute(
-      type && space ? H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT)
-                    : H5I_INVALID_HID,
-      H5Aclose);
-  if (!attribute || H5Awrite(attribute.get(), type.get(), text.c_str()) < 0)
+  if (!write_hdf5_string_attribute(object, name, text))
     fail(path, std::string("attribute ") + name);
 }
 
 template <typename Value>
 void scalar_attribute(const std::string& path, hid_t object, const char* name, hid_t file_type,
                       hid_t memory_type, Value value) {
-  const Hdf5Handle space = hdf5_dataspace_handle(H5Screate(H5S_SCALAR));
-  const Hdf5Handle attribute(
-      space ? H5Acreate2(object, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT)
-            : H5I_INVALID_HID,
-      H5Aclose);
-  if (!attribute || H5Awrite(attribute.get(), memory_type, &value) < 0)
+  if (!write_hdf5_scalar_attribute(object, name, file_type, memory_type, &value))
     fail(path, std::string("attribute ") + name);
 }
 
@@ -112,14 +94,7 @@ void append_series(const std::string& path, hid_t group, const char* name, hid_t
 // A dataset rows × columns (columns = 0: 1D) of doubles or ints.
 void write_array(const std::string& path, hid_t group, const char* name, hid_t file_type,
                  hid_t memory_type, std::size_t rows, std::size_t columns, const void* values) {
-  const hsize_t extent[2] = {rows, columns};
-  const Hdf5Handle space =
-      hdf5_dataspace_handle(H5Screate_simple(columns == 0 ? 1 : 2, extent, nullptr));
-  const Hdf5Handle dataset = hdf5_dataset_handle(
-      space ? H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
-            : H5I_INVALID_HID);
-  if (!dataset ||
-      (rows > 0 && H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0))
+  if (!write_hdf5_array(group, name, file_type, memory_type, rows, columns, values))
     fail(path, std::string("dataset ") + name);
 }
 
@@ -179,7 +154,7 @@ RunOutput::RunOutput(std::string path, const RunDescription& description, const 
       create_series(path_, steps.get(), column.name, H5T_IEEE_F64LE, kRowBlock);
     for (const IntegerColumn& column : kIntegerColumns)
       create_series(path_, steps.get(), column.name, H5T_STD_I64LE, kRowBlock);
-    const Hdf5Handle reason = fixed_string_type(kReasonBytes);
+    const Hdf5Handle reason = hdf5_string_type(kReasonBytes);
     if (!reason) fail(path_, "the reason string type");
     create_series(path_, steps.get(), "reason", reason.get(), kRowBlock);
   } catch (...) {
@@ -282,7 +257,7 @@ void RunOutput::flush_rows() {
   std::vector<char> reasons(count * kReasonBytes, '\0');
   for (std::size_t k = 0; k < count; ++k)
     std::strncpy(&reasons[k * kReasonBytes], pending_[k].reason.c_str(), kReasonBytes - 1);
-  const Hdf5Handle reason = fixed_string_type(kReasonBytes);
+  const Hdf5Handle reason = hdf5_string_type(kReasonBytes);
   if (!reason) fail(path_, "the reason string type");
   append_series(path_, steps.get(), "reason", reason.get(), rows_written_, count, reasons.data());
   rows_written_ += count;

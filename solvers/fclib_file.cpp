@@ -6,6 +6,7 @@
 #include "solvers/error.hpp"
 #include "solvers/hdf5_file.hpp"
 #include "solvers/hdf5_probe.hpp"
+#include "solvers/hdf5_writing.hpp"
 
 #include <unistd.h>
 
@@ -640,13 +641,13 @@ class FclibWriter {
   void string(const std::string& name, const std::string& text) {
     const bool ascii = std::all_of(text.begin(), text.end(),
                                    [](char c) { return static_cast<unsigned char>(c) < 0x80; });
-    const Hdf5Handle type = hdf5_datatype_handle(H5Tcopy(H5T_C_S1));
+    const Hdf5Handle type = hdf5_string_type(text.size() + 1);
     const Hdf5Handle space = hdf5_dataspace_handle(H5Screate(H5S_SCALAR));
-    if (!type || !space || H5Tset_size(type.get(), text.size() + 1) < 0 ||
-        H5Tset_strpad(type.get(), H5T_STR_NULLTERM) < 0 ||
-        H5Tset_cset(type.get(), ascii ? H5T_CSET_ASCII : H5T_CSET_UTF8) < 0)
+    if (!type || !space || H5Tset_cset(type.get(), ascii ? H5T_CSET_ASCII : H5T_CSET_UTF8) < 0)
       fail("cannot create the string type of " + name);
-    write(name, type.get(), type.get(), space.get(), text.c_str());
+    if (!write_hdf5_dataset(file_.get(), name.c_str(), type.get(), type.get(), space.get(),
+                            text.c_str()))
+      fail("cannot write dataset " + name);
   }
 
   // Closes the file; closing flushes, so its status is the last write's.
@@ -657,19 +658,7 @@ class FclibWriter {
  private:
   void array(const std::string& name, hid_t file_type, hid_t memory_type, std::size_t length,
              const void* values) {
-    const hsize_t extent = length;
-    const Hdf5Handle space = hdf5_dataspace_handle(H5Screate_simple(1, &extent, nullptr));
-    if (!space) fail("cannot create the dataspace of " + name);
-    write(name, file_type, memory_type, space.get(), length > 0 ? values : nullptr);
-  }
-
-  void write(const std::string& name, hid_t file_type, hid_t memory_type, hid_t space,
-             const void* values) {
-    const Hdf5Handle dataset = hdf5_dataset_handle(H5Dcreate2(
-        file_.get(), name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    if (!dataset) fail("cannot create dataset " + name);
-    if (values != nullptr &&
-        H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0)
+    if (!write_hdf5_array(file_.get(), name.c_str(), file_type, memory_type, length, 0, values))
       fail("cannot write dataset " + name);
   }
 

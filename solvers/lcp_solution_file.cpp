@@ -2,7 +2,7 @@
 #include "solvers/atomic_write.hpp"
 
 #include "solvers/error.hpp"
-#include "solvers/hdf5_file.hpp"
+#include "solvers/hdf5_writing.hpp"
 
 #include <unistd.h>
 
@@ -31,14 +31,8 @@ void write_file(const std::string& path, const std::string& temporary,
   }
   for (const auto& [name, values] :
        {std::pair{"/solution/z", unknowns}, std::pair{"/solution/w", slack}}) {
-    const hsize_t extent = values.size();
-    const Hdf5Handle space = hdf5_dataspace_handle(H5Screate_simple(1, &extent, nullptr));
-    if (!space) fail(std::string("cannot create the dataspace of ") + name);
-    const Hdf5Handle dataset = hdf5_dataset_handle(H5Dcreate2(
-        file.get(), name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    if (!dataset) fail(std::string("cannot create dataset ") + name);
-    if (!values.empty() && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                    values.data()) < 0)
+    if (!write_hdf5_array(file.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.size(), 0,
+                          values.data()))
       fail(std::string("cannot write dataset ") + name);
   }
   if (file.close() < 0) fail("closing the temporary file failed");  // closing flushes
