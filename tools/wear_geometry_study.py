@@ -165,6 +165,30 @@ def check_ensemble(finals):
           f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
 
 
+def damage_by_height(paths, fifths=5):
+    """Prints 1 - beta_i (eq. 7) at the end of the runs, matrix and inclusion discs apart, by
+    their height at t = 0 in fifths of the sample (0: at the friction surface)."""
+    lost = {(phase, k): [] for phase in (0, 1) for k in range(fifths)}
+    for path in paths:
+        with h5py.File(path) as f:
+            names = sorted(f["snapshots"])
+            first, last = f["snapshots"][names[0]], f["snapshots"][names[-1]]
+            phases = first["contactor_phases"][:]
+            heights = first["contactor_centres"][:, 1]
+            adhesion = last["contactor_adhesion"][:]
+        sample = phases <= 1
+        low, high = heights[sample].min(), heights[sample].max()
+        for disc in np.flatnonzero(sample):
+            k = min(int((heights[disc] - low) / (high - low) * fifths), fifths - 1)
+            lost[(phases[disc], k)].append(1.0 - adhesion[disc])
+    print(f"\n1 - beta_i at the end by height at t = 0 ({len(paths)} runs; fifth 0 at the friction "
+          "surface): matrix discs | inclusion discs")
+    for k in range(fifths):
+        cells = [f"{np.mean(lost[(p, k)]):.3f} (n = {len(lost[(p, k)])})" if lost[(p, k)]
+                 else "-" for p in (0, 1)]
+        print(f"  fifth {k}: {cells[0]:>18}  | {cells[1]:>18}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--delassus", default="build/delassus")
@@ -193,6 +217,7 @@ def main():
         finals[seed] = check(series)
     if seeds != [None]:
         check_ensemble(finals)
+        damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
 
 
 if __name__ == "__main__":
