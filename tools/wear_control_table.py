@@ -17,6 +17,8 @@ import os
 import h5py
 import numpy as np
 
+from wear_geometry_study import output_of, paired_statistics
+
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
 
 
@@ -25,17 +27,12 @@ def finals(folder, seeds):
     runs = {}
     for seed in seeds:
         for geometry in (1, 2, 3):
-            path = os.path.join(folder, f"geometry-{geometry}-seed-{seed}.h5")
+            path = output_of(folder, geometry, seed)
             if not os.path.exists(path):
                 continue
             with h5py.File(path) as f:
                 runs[(seed, geometry)] = {q: float(f["scene"][q][-1]) for q in QUANTITIES}
     return runs
-
-
-def mean_and_error(values):
-    values = np.asarray(values)
-    return values.mean(), values.std(ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
 
 
 def main():
@@ -58,7 +55,7 @@ def main():
     for label, runs in ensembles:
         column = {q: np.array([r[q] for r in runs.values()]) for q in QUANTITIES}
         excess = column["damage_matrix"] - column["damage_interface"]
-        difference, error = mean_and_error(excess)
+        difference, error, _, _ = paired_statistics(excess)
         print(f"| {label} | {len(runs)} | {column['damage'].mean():.3f} ± "
               f"{column['damage'].std(ddof=1):.3f} | {column['damage_matrix'].mean():.3f} | "
               f"{column['damage_interface'].mean():.3f} | {column['damage_inclusion'].mean():.3f} | "
@@ -72,11 +69,10 @@ def main():
         shared = sorted(set(runs) & set(reference))
         if len(shared) < 2:
             continue
-        change = np.array([runs[k]["damage"] - reference[k]["damage"] for k in shared])
-        difference, error = mean_and_error(change)
-        verdict = "significant" if abs(difference) > 2 * error else "within 2 standard errors"
-        print(f"  {label:34s} {difference:+.3f} ± {error:.3f} ({(change > 0).sum()} of "
-              f"{len(shared)} positive; {verdict})")
+        change = [runs[k]["damage"] - reference[k]["damage"] for k in shared]
+        difference, error, positive, verdict = paired_statistics(change)
+        print(f"  {label:34s} {difference:+.3f} ± {error:.3f} ({positive} of {len(shared)} "
+              f"positive; {verdict})")
 
 
 if __name__ == "__main__":

@@ -116,13 +116,19 @@ def check(series):
             for g, s in series.items()}
 
 
-def paired_difference(values):
-    """'mean +- standard error (k of n positive; verdict)' of per-seed differences."""
+def paired_statistics(values):
+    """Of per-run differences: mean, standard error, how many are positive, and the verdict."""
+    values = np.asarray(values)
     n = len(values)
     error = values.std(ddof=1) / np.sqrt(n) if n > 1 else float("inf")
     verdict = "significant" if abs(values.mean()) > 2 * error else "within 2 standard errors"
-    return (f"{values.mean():+.4f} +- {error:.4f} ({(values > 0).sum()} of {n} positive; "
-            f"{verdict})")
+    return values.mean(), error, int((values > 0).sum()), verdict
+
+
+def paired_difference(values):
+    """'mean +- standard error (k of n positive; verdict)' of per-seed differences."""
+    mean, error, positive, verdict = paired_statistics(values)
+    return f"{mean:+.4f} +- {error:.4f} ({positive} of {len(values)} positive; {verdict})"
 
 
 def check_ensemble(finals):

@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const ssize_t open_objects = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
   if (open_objects != 0) {
     std::fprintf(stderr, "fclib_fuzzer: %zd HDF5 objects left open after the reads\n",
-                 static_cast<ssize_t>(open_objects));
+                 open_objects);
     std::abort();
   }
   return 0;
