@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 using namespace delassus;
 
@@ -78,6 +79,64 @@ TEST_CASE("the settled sample carries the load unbroken; the shear damages it", 
   CHECK(loaded.settle_descent > 0.0);  // the upper body came down onto the sample
   CHECK(loaded.series.back().damage == 0.0);
   CHECK(sheared.series.back().damage > 0.01);
+}
+
+// Table 1 read in N, mm, MPa (-wear_czm_length_unit mm) is Table 1's numbers with C / 1000 and
+// w × 1000 in the scene's µm units: the same run, bond for bond.
+TEST_CASE("C in MPa/mm and w in N/mm (-wear_czm_length_unit mm): the same run as in um", "[wear]") {
+  WearParameters in_mm;
+  in_mm.length = 10.0;
+  in_mm.height = 5.0;
+  in_mm.stepping = {100, 1e-3, 0.5};
+  in_mm.settle_steps = 40;
+  in_mm.czm_length_unit = "mm";  // C = 1e5 MPa/mm, 1e7 for inclusions (Table 1)
+  in_mm.energy = 1e-5;           // N/mm: bonds of √(w C) = 1 MPa, which break within the 0.1 µs
+  WearParameters in_um = in_mm;
+  in_um.czm_length_unit = "um";
+  in_um.matrix_stiffness = in_um.interface_stiffness = 1e2;
+  in_um.inclusion_stiffness = in_um.upper_stiffness = 1e4;
+  in_um.energy = 1e-2;  // J/m²
+  ContactSolver solver = delassus::testing::dense_packing_solver();
+  const WearResult a = run_wear_scene(in_mm, solver);
+  const WearResult b = run_wear_scene(in_um, solver);
+  std::printf("10 x 5 um, 0.1 us, C and w in mm: damage %.4f, decohesion energy %.4g pJ\n",
+              a.series.back().damage, a.series.back().decohesion_energy);
+  CHECK(a.series.back().damage > 0.01);
+  REQUIRE(a.series.size() == b.series.size());
+  for (std::size_t k = 0; k < a.series.size(); ++k) {
+    CHECK(a.series[k].damage == b.series[k].damage);
+    CHECK(a.series[k].friction == b.series[k].friction);
+    CHECK(a.series[k].decohesion_energy == b.series[k].decohesion_energy);
+  }
+  WearParameters bad = in_mm;
+  bad.czm_length_unit = "cm";
+  CHECK_THROWS_WITH(run_wear_scene(bad, solver),
+                    "option -wear_czm_length_unit: value 'cm' is not allowed; must be um or mm");
+}
+
+// Every file of problems/wear/paper/ names only options the scene reads, alone and with the
+// reading of Table 1 in N, mm, MPa; one step of a 10 x 5 um cut of each.
+TEST_CASE("the paper's options files are accepted, in either reading of Table 1's units",
+          "[wear][cli]") {
+  const auto directory = delassus::testing::scratch_directory("wear_paper_files");
+  const std::filesystem::path paper =
+      std::filesystem::path(DELASSUS_SOURCE_DIR) / "problems" / "wear" / "paper";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(paper)) {
+    if (entry.path().extension() != ".opts") continue;
+    ++files;
+    for (const char* reading : {"", " -wear_czm_length_unit mm"}) {
+      const auto run = delassus::testing::run_cli(
+          "run -scene wear -options_file " + entry.path().string() + reading +
+          " -wear_length 10 -wear_height 5 -steps 1 -wear_settle_steps 5 -wear_figures 0"
+          " -output " +
+          (directory / "paper.h5").string());
+      INFO(entry.path().filename().string() << reading << "\n" << run.output);
+      CHECK(run.status == 0);
+      CHECK_THAT(run.output, !Catch::Contains("never used") && Catch::Contains("wear: "));
+    }
+  }
+  CHECK(files == 16);
 }
 
 TEST_CASE("delassus run -scene wear writes its series and refuses bad options by name",

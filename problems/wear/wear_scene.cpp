@@ -57,6 +57,21 @@ void check(const WearParameters& p) {
                  "positive and finite (µs)");
 }
 
+// The parameters with C and w in the scene's units (µm): from "mm", C in MPa/mm is C / 1000 in
+// MPa/µm and w in N/mm is 1000 w in J/m².
+WearParameters in_scene_units(WearParameters p) {
+  if (p.czm_length_unit == "um") return p;
+  if (p.czm_length_unit != "mm")
+    throw Error("option -wear_czm_length_unit: value '" + p.czm_length_unit +
+                "' is not allowed; must be um or mm");
+  for (double* stiffness :
+       {&p.matrix_stiffness, &p.inclusion_stiffness, &p.interface_stiffness, &p.upper_stiffness})
+    *stiffness *= 1e-3;
+  p.energy *= 1e3;
+  p.czm_length_unit = "um";
+  return p;
+}
+
 // Inclusion bands (x from, x to, length from y = 0) for a geometry.
 struct Band {
   double x0, x1, length;
@@ -117,9 +132,10 @@ CohesiveZoneParameters bond_with(double stiffness, const WearParameters& p) {
 
 }  // namespace
 
-WearResult run_wear_scene(const WearParameters& p, ContactSolver& solver,
+WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
                           const SceneObserver& observer) {
-  check(p);
+  check(given);
+  const WearParameters p = in_scene_units(given);
   // The sample: enough discs for a dense bed somewhat higher than H, cut at H.
   DiscPackingParameters deposition;
   deposition.mean_radius = p.mean_radius;

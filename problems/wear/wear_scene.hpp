@@ -30,6 +30,7 @@
 #include "solvers/contact_solver.hpp"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace delassus {
@@ -58,14 +59,18 @@ struct WearParameters {
   double interface_stiffness = 1e5;  // -wear_interface_stiffness: matrix–inclusion
   double upper_stiffness = 1e7;      // -wear_upper_stiffness: sample–upper body
   double energy = 1e-2;              // -wear_energy: w, J/m²
-  double cutoff = 1e-3;              // -wear_cutoff: β below it breaks
-  double cohesion = 0.0;             // -wear_cohesion: γ between debris, µN
-  double lower_cohesion = 1e4;       // -wear_lower_cohesion: γ sample–lower body, µN (1e-2 N)
-  double cohesion_distance = 0.05;   // -wear_cohesion_distance: d_w, µm
-  double bonding_distance = 0.02;    // -wear_bonding_distance: bond pairs closer, µm
-  int seed = 1;                      // -wear_seed
-  int settle_steps = 150;            // -wear_settle_steps: compaction under F before bonding
-  double settle_time_step = 1e-3;    // -wear_settle_dt: its time step, µs
+  // -wear_czm_length_unit: the length unit C and w above are given in. "um" (the scene's): C in
+  // MPa/µm, w in J/m² (= µN/µm). "mm": C in MPa/mm (N/mm³), w in N/mm (= 1000 J/m²): Table 1
+  // read in N, mm and MPa (docs/wear.md, "Reading Table 1's units"). The scene converts.
+  std::string czm_length_unit = "um";
+  double cutoff = 1e-3;             // -wear_cutoff: β below it breaks
+  double cohesion = 0.0;            // -wear_cohesion: γ between debris, µN
+  double lower_cohesion = 1e4;      // -wear_lower_cohesion: γ sample–lower body, µN (1e-2 N)
+  double cohesion_distance = 0.05;  // -wear_cohesion_distance: d_w, µm
+  double bonding_distance = 0.02;   // -wear_bonding_distance: bond pairs closer, µm
+  int seed = 1;                     // -wear_seed
+  int settle_steps = 150;           // -wear_settle_steps: compaction under F before bonding
+  double settle_time_step = 1e-3;   // -wear_settle_dt: its time step, µs
 };
 
 // The measures of one step (paper §2.4).
