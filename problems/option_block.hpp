@@ -5,6 +5,9 @@
 
 #include <petscsys.h>
 
+#include <cstdio>
+#include <string>
+
 namespace delassus {
 
 inline PetscErrorCode real_option(PetscOptionItems* PetscOptionsObject, const char* name,
@@ -22,6 +25,18 @@ inline PetscErrorCode int_option(PetscOptionItems* PetscOptionsObject, const cha
   PetscBool set = PETSC_FALSE;
   PetscCall(PetscOptionsInt(name, help, "run", read, &read, &set));
   *value = static_cast<int>(read);
+  PetscFunctionReturn(0);
+}
+
+// A word-valued option (up to 63 characters); `value` keeps its default when the option is absent.
+inline PetscErrorCode string_option(PetscOptionItems* PetscOptionsObject, const char* name,
+                                    const char* help, std::string* value) {
+  PetscFunctionBeginUser;
+  char text[64];
+  std::snprintf(text, sizeof text, "%s", value->c_str());
+  PetscBool set = PETSC_FALSE;
+  PetscCall(PetscOptionsString(name, help, "run", text, text, sizeof text, &set));
+  *value = text;
   PetscFunctionReturn(0);
 }
 

@@ -2,8 +2,6 @@
 
 #include "problems/option_block.hpp"
 
-#include <cstdio>
-
 namespace delassus {
 
 PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters* wear) {
@@ -42,13 +40,10 @@ PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters
   };
   for (const auto& option : reals)
     PetscCall(real_option(PetscOptionsObject, option.name, option.help, option.value));
-  char unit[64];
-  std::snprintf(unit, sizeof unit, "%s", wear->czm_length_unit.c_str());
-  PetscCall(PetscOptionsString("-wear_czm_length_unit",
-                               "wear: length unit of the CZM's C and w: um (C MPa/um, w J/m^2) or "
-                               "mm (C MPa/mm, w N/mm: Table 1 in N, mm, MPa)",
-                               "wear", unit, unit, sizeof unit, nullptr));
-  wear->czm_length_unit = unit;
+  PetscCall(string_option(PetscOptionsObject, "-wear_czm_length_unit",
+                          "wear: length unit of the CZM's C and w: um (C MPa/um, w J/m^2) or mm "
+                          "(C MPa/mm, w N/mm: Table 1 in N, mm, MPa)",
+                          &wear->czm_length_unit));
   PetscCall(int_option(PetscOptionsObject, "-wear_geometry",
                        "wear: 0 homogeneous, 1 mixed, 2 short, 3 long inclusions",
                        &wear->geometry));
