@@ -41,6 +41,7 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
       CHECK(d <= 1.0);
     }
     CHECK(std::isfinite(m.friction));
+    CHECK(std::isfinite(m.friction_surface_slip));
     CHECK(m.third_body >= 0);
     CHECK(m.third_body <= r.discs);
     // No third body, no interface: its stress is undefined, not zero.
@@ -53,6 +54,37 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
     CHECK(beta >= 0.0);
     CHECK(beta <= 1.0);
   }
+}
+
+// The slip at the friction surface, on one sample disc (contactor 0) resting on a part of the
+// lower body (contactor 1) that moves at V along x, with the rolling case worked by hand: a disc
+// of radius R whose centre moves at V/2 and turns at ω = V/(2R) has its lowest point at
+// V/2 + ω R = V, the lower body's speed, so it does not slip.
+TEST_CASE("friction surface slip: V under a disc at rest, 0 under one carried or rolling",
+          "[wear]") {
+  constexpr double radius = 0.5, speed = 2.0;
+  const Disc disc{radius, 1.0, 0.5 * radius * radius};
+  auto slip = [&](const DiscVector& disc_velocity) {
+    BodyState state;
+    state.add_disc(disc, {0.0, 2.0 * radius}, disc_velocity);
+    const int lower = state.add_disc(disc, {0.0, 0.0}, DiscVector(speed, 0.0, 0.0));
+    state.add_disc(disc, {0.0, 4.0 * radius});  // an upper body's part, resting on the disc
+    std::vector<PersistentContact> contacts(3);
+    std::vector<ContactKinematics> frames(3);
+    contacts[0].key = {false, 0, 1, 0};  // the disc on the lower body: n = +y, from b to a
+    frames[0].point = {0.0, radius};
+    contacts[1].key = {false, 0, 2, 0};  // the disc under the upper part: not the friction surface
+    frames[1].normal = {0.0, -1.0};
+    frames[1].point = {0.0, 3.0 * radius};
+    contacts[2].key = {true, 0, 0, 0};  // a wall: not the lower body
+    return friction_surface_slip(state, contacts, frames, lower, 1);
+  };
+  CHECK(slip(DiscVector::Zero()) == Approx(speed));
+  CHECK(slip(DiscVector(speed, 0.0, 0.0)) == Approx(0.0).margin(1e-12));
+  CHECK(slip(DiscVector(0.5 * speed, 0.0, speed / (2.0 * radius))) == Approx(0.0).margin(1e-12));
+  // Turning the other way stops its lowest point (V/2 − ω R = 0): the whole V slips.
+  CHECK(slip(DiscVector(0.5 * speed, 0.0, -speed / (2.0 * radius))) == Approx(speed));
+  CHECK(friction_surface_slip(BodyState{}, {}, {}, 0, 0) == 0.0);
 }
 
 // The point of settling before bonding (wear_scene.cpp): the bonded sample carries F without

@@ -67,13 +67,18 @@ def run(delassus, geometry, out, extra, reuse=False, seed=None):
 def check(series):
     """Prints the table of one set of three runs and the checks; returns the final values."""
     print("\ngeometry  damage  mm      mi      ii      growth(1st half)  growth(last qtr)  "
-          "mu(last qtr)  mu(first 10%)  qp1(first 10%)  qp3(last qtr)  third-body um")
+          "mu(last qtr)  mu(first 10%)  qp1(first 10%)  qp3(last qtr)  third-body um  "
+          "slip m/s(last qtr)")
     final = {}
     for g, s in series.items():
         n = len(s["damage"])
         half, quarter, tenth = n // 2, 3 * n // 4, max(1, n // 10)
         final[g] = s["damage"][-1]
         mu_end = np.nanmean(s["friction"][quarter:])
+        # Where the sliding goes: V at the friction surface (the sample stays put) or 0 (the
+        # lower body drags the sample and the motion is taken inside it). Older files lack it.
+        slip = s.get("friction_surface_slip")
+        slip_end = np.mean(slip[quarter:]) if slip is not None else float("nan")
         print(f"G{g}        {s['damage'][-1]:.4f}  {s['damage_matrix'][-1]:.4f}  "
               f"{s['damage_interface'][-1]:.4f}  {s['damage_inclusion'][-1]:.4f}  "
               f"{s['damage'][half] - s['damage'][0]:.4f}            "
@@ -81,7 +86,7 @@ def check(series):
               f"{np.nanmean(s['friction'][:tenth]):.4f}         "
               f"{np.nanmean(s['first_body_qp'][:tenth]):.4f}          "
               f"{np.nanmean(s['third_body_qp'][quarter:]) if np.any(np.isfinite(s['third_body_qp'][quarter:])) else float('nan'):.4f}         "
-              f"{s['third_body_thickness'][-1]:.4f}")
+              f"{s['third_body_thickness'][-1]:.4f}        {slip_end:.4f}")
     checks = []
     checks.append(("1. damage G2 < G1 < G3 at the end", final[2] < final[1] < final[3]))
     plateau = all(s["damage"][-1] - s["damage"][3 * len(s["damage"]) // 4] <

@@ -132,6 +132,32 @@ CohesiveZoneParameters bond_with(double stiffness, const WearParameters& p) {
 
 }  // namespace
 
+double friction_surface_slip(const BodyState& state, std::span<const PersistentContact> contacts,
+                             std::span<const ContactKinematics> kinematics, int lower_body,
+                             int sample_discs) {
+  // x-velocity of body k's material point at height y: v_x − ω (y − y_k), from ω e_z × l.
+  const auto point_velocity_x = [&](int body, double y) {
+    const DiscVector& v = state.velocities[body];
+    return v[0] - v[2] * (y - state.positions[body].y());
+  };
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+    const ContactKey& key = contacts[alpha].key;
+    if (key.against_wall) continue;
+    const bool a_lower = state.contactors[key.a].body == lower_body;
+    const bool b_lower = state.contactors[key.b].body == lower_body;
+    if (a_lower == b_lower) continue;
+    const int disc = a_lower ? key.b : key.a;
+    if (disc >= sample_discs) continue;
+    // Periodic images shift x only, and only y enters the lever arm.
+    const double y = kinematics[alpha].point.y();
+    sum += point_velocity_x(lower_body, y) - point_velocity_x(state.contactors[disc].body, y);
+    ++count;
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
 WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
                           const SceneObserver& observer) {
   check(given);
@@ -304,6 +330,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     for (int pair = 0; pair < 3; ++pair)
       *measures[pair] = bonds_pair[pair] > 0 ? 1.0 - beta_pair[pair] / bonds_pair[pair] : 0.0;
     m.friction = lower_force.y() != 0.0 ? std::abs(lower_force.x() / lower_force.y()) : 0.0;
+    m.friction_surface_slip =
+        friction_surface_slip(now, contacts, stepper.kinematics(), lower, result.discs);
     std::vector<char> in_third_body(result.discs, 0);
     for (int k = 0; k < result.discs; ++k)
       if (initial_bonds[k] > 0 && adhesion_sum[k] == 0.0) {
@@ -359,6 +387,7 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
                    {"damage_interface", m.damage_interface},
                    {"damage_inclusion", m.damage_inclusion},
                    {"friction", m.friction},
+                   {"friction_surface_slip", m.friction_surface_slip},
                    {"third_body", static_cast<double>(m.third_body)},
                    {"third_body_area", m.third_body_area},
                    {"third_body_thickness", m.third_body_thickness},

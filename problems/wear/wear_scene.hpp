@@ -30,6 +30,7 @@
 #include "solvers/contact_solver.hpp"
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -79,7 +80,11 @@ struct WearMeasures {
   double time = 0.0;    // µs
   double damage = 0.0;  // 1 − β, β = Σ β_α / n⁰ over the bonds created at t = 0 (eq. 8)
   double damage_matrix = 0.0, damage_interface = 0.0, damage_inclusion = 0.0;  // per pair
-  double friction = 0.0;              // μ = |Σ R_x| / |Σ R_y| on the lower body (eq. 9)
+  double friction = 0.0;  // μ = |Σ R_x| / |Σ R_y| on the lower body (eq. 9)
+  // Mean x-velocity of the lower body relative to the sample at their contact points, m/s:
+  // ≈ V when the sample stays put and the lower body slides under it, ≈ 0 when it drags the
+  // sample's bottom along and the motion is accommodated inside the sample.
+  double friction_surface_slip = 0.0;
   int third_body = 0;                 // sample discs with all their initial bonds broken (β_i = 0)
   double third_body_area = 0.0;       // Σ π R² of those discs, µm²
   double third_body_thickness = 0.0;  // that area over L: the layer's equivalent thickness, µm
@@ -105,6 +110,14 @@ struct WearResult {
   long settle_iterations = 0;
   double settle_speed = 0.0, settle_descent = 0.0;
 };
+
+// WearMeasures::friction_surface_slip of a state: over the contacts between a part of
+// `lower_body` and a sample disc (contactor < `sample_discs`), the mean of the x-velocity of the
+// lower body's material point at the contact point minus the disc's (so a disc rolling on it
+// without slipping adds 0); 0 when there are none. `kinematics` is one frame per contact.
+double friction_surface_slip(const BodyState& state, std::span<const PersistentContact> contacts,
+                             std::span<const ContactKinematics> kinematics, int lower_body,
+                             int sample_discs);
 
 // Builds the scene, bonds it, runs it. Throws Error naming the option of a parameter out of
 // range, or the step whose solve failed.
