@@ -181,9 +181,14 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   REQUIRE(run.status == 0);
   CHECK_THAT(run.output, Catch::Contains("wear: ") && Catch::Contains("bonds at t = 0"));
   for (const char* name : {"/scene/time", "/scene/damage", "/scene/friction", "/scene/third_body",
-                           "/scene/interface_qp"})
+                           "/scene/interface_qp", "/scene/friction_surface_slip"})
     CHECK(delassus::testing::read_dataset<double>(output, name).size() == 5);
   const auto bad = delassus::testing::run_cli("run -scene wear -wear_geometry 7");
   CHECK(bad.status == 1);
   CHECK_THAT(bad.output, Catch::Contains("option -wear_geometry: value 7 is not allowed"));
+  // 20 µm across, R̄ = 0.375 µm: discs of 3.75 µm leave fewer than three in the lower body.
+  const auto rough = delassus::testing::run_cli("run -scene wear -wear_lower_radius_ratio 10");
+  CHECK(rough.status == 1);
+  CHECK_THAT(rough.output,
+             Catch::Contains("option -wear_lower_radius_ratio: value 10 is not allowed"));
 }

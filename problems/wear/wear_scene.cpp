@@ -46,6 +46,11 @@ void check(const WearParameters& p) {
   scene::require(non_negative(p.cohesion), "-wear_cohesion", p.cohesion, ">= 0 (µN)");
   scene::require(non_negative(p.lower_cohesion), "-wear_lower_cohesion", p.lower_cohesion,
                  ">= 0 (µN)");
+  // At least three discs across the period (add_rough_row).
+  scene::require(
+      positive(p.lower_radius_ratio) && p.lower_radius_ratio * p.mean_radius <= p.length / 6.0,
+      "-wear_lower_radius_ratio", p.lower_radius_ratio,
+      "positive and at most L / (6 R) (three discs across the period)");
   scene::require(non_negative(p.cohesion_distance), "-wear_cohesion_distance", p.cohesion_distance,
                  ">= 0 (µm)");
   scene::require(non_negative(p.bonding_distance), "-wear_bonding_distance", p.bonding_distance,
@@ -201,7 +206,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   result.discs = state.bodies();
   // Lower body: its discs' tops at the floor y = 0; upper body: resting on the highest disc.
   const int lower = state.bodies();
-  add_rough_row(state, period, p.mean_radius, -p.mean_radius, p.density, p.depth, kLowerPhase);
+  const double lower_radius = p.lower_radius_ratio * p.mean_radius;
+  add_rough_row(state, period, lower_radius, -lower_radius, p.density, p.depth, kLowerPhase);
   state.kinds[lower] = {DofKind::imposed_velocity, DofKind::blocked, DofKind::blocked};
   state.imposed[lower] = DiscVector(p.speed, 0.0, 0.0);
   const int upper = state.bodies();

@@ -65,9 +65,12 @@ struct WearParameters {
   // read in N, mm and MPa (docs/wear.md, "Units" and "Table 1 in N, mm and MPa"). The scene
   // converts.
   std::string czm_length_unit = "um";
-  double cutoff = 1e-3;             // -wear_cutoff: β below it breaks
-  double cohesion = 0.0;            // -wear_cohesion: γ between debris, µN
-  double lower_cohesion = 1e4;      // -wear_lower_cohesion: γ sample–lower body, µN (1e-2 N)
+  double cutoff = 1e-3;         // -wear_cutoff: β below it breaks
+  double cohesion = 0.0;        // -wear_cohesion: γ between debris, µN
+  double lower_cohesion = 1e4;  // -wear_lower_cohesion: γ sample–lower body, µN (1e-2 N)
+  // -wear_lower_radius_ratio: radius of the lower body's discs over R̄, i.e. its roughness (the
+  // paper does not give it; 1 makes its asperities the sample's size).
+  double lower_radius_ratio = 1.0;
   double cohesion_distance = 0.05;  // -wear_cohesion_distance: d_w, µm
   double bonding_distance = 0.02;   // -wear_bonding_distance: bond pairs closer, µm
   int seed = 1;                     // -wear_seed
