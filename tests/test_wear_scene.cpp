@@ -186,7 +186,7 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   const auto bad = delassus::testing::run_cli("run -scene wear -wear_geometry 7");
   CHECK(bad.status == 1);
   CHECK_THAT(bad.output, Catch::Contains("option -wear_geometry: value 7 is not allowed"));
-  // 20 µm across, R̄ = 0.375 µm: discs of 3.75 µm leave fewer than three in the lower body.
+  // 20 µm across, R̄ = 0.375 µm: three discs of radius 3.75 µm need 22.5 µm.
   const auto rough = delassus::testing::run_cli("run -scene wear -wear_lower_radius_ratio 10");
   CHECK(rough.status == 1);
   CHECK_THAT(rough.output,
