@@ -76,7 +76,8 @@ TEST_CASE("friction surface slip: V under a disc at rest, 0 under one carried or
     contacts[1].key = {false, 0, 2, 0};  // the disc under the upper part: not the friction surface
     frames[1].normal = {0.0, -1.0};
     frames[1].point = {0.0, 3.0 * radius};
-    contacts[2].key = {true, 0, 0, 0};  // a wall: not the lower body
+    // Wall 1 under the disc: its index is the lower body's contactor's, and it is not the body.
+    contacts[2].key = {true, 0, 1, 0};
     return friction_surface_slip(state, contacts, frames, lower, 1);
   };
   CHECK(slip(DiscVector::Zero()) == Approx(speed));

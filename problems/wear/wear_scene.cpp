@@ -135,6 +135,16 @@ CohesiveZoneParameters bond_with(double stiffness, const WearParameters& p) {
   return bond;
 }
 
+// The contactor a contact joins to a part of `body`, or −1 when it does not join that body to
+// another one (b is a wall, neither side is a part of `body`, or both are).
+int partner_of_body(const BodyState& state, const ContactKey& key, int body) {
+  if (key.against_wall) return -1;
+  const bool a_in = state.contactors[key.a].body == body;
+  const bool b_in = state.contactors[key.b].body == body;
+  if (a_in == b_in) return -1;
+  return a_in ? key.b : key.a;
+}
+
 }  // namespace
 
 double friction_surface_slip(const BodyState& state, std::span<const PersistentContact> contacts,
@@ -149,12 +159,8 @@ double friction_surface_slip(const BodyState& state, std::span<const PersistentC
   int count = 0;
   for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
     const ContactKey& key = contacts[alpha].key;
-    if (key.against_wall) continue;
-    const bool a_lower = state.contactors[key.a].body == lower_body;
-    const bool b_lower = state.contactors[key.b].body == lower_body;
-    if (a_lower == b_lower) continue;
-    const int disc = a_lower ? key.b : key.a;
-    if (disc >= sample_discs) continue;
+    const int disc = partner_of_body(state, key, lower_body);
+    if (disc < 0 || disc >= sample_discs) continue;
     // Periodic images shift x only, and only y enters the lever arm.
     const double y = kinematics[alpha].point.y();
     sum += point_velocity_x(lower_body, y) - point_velocity_x(state.contactors[disc].body, y);
@@ -323,11 +329,11 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
         if (key.b < result.discs) adhesion_sum[key.b] += contact.bond.adhesion;
       }
       // The force of the lower body on the sample: the friction surface (eq. 9).
-      if (now.contactors[key.a].body == lower || now.contactors[key.b].body == lower) {
+      if (const int partner = partner_of_body(now, key, lower); partner >= 0) {
         const ContactKinematics& frame = stepper.kinematics()[alpha];
         Eigen::Vector2d force =
             (contact.impulse.x() * frame.normal + contact.impulse.y() * frame.tangent) / h;
-        if (now.contactors[key.a].body == lower) force = -force;  // the force on the sample
+        if (partner == key.b) force = -force;  // a is the lower body: the force on the sample
         lower_force += force;
       }
     }
