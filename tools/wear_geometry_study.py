@@ -176,28 +176,65 @@ def check_ensemble(finals):
           f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
 
 
+def end_state(path):
+    """The sample discs of a run file: phase, height at t = 0, 1 - beta_i at the end (eq. 7), and
+    how far each was carried in x, as a fraction of the lower body's sliding (0: stayed under the
+    upper body, whose x is fixed; 1: moved with the lower body)."""
+    with h5py.File(path) as f:
+        names = sorted(f["snapshots"])
+        first, last = f["snapshots"][names[0]], f["snapshots"][names[-1]]
+        phases = first["contactor_phases"][:]
+        bodies = first["contactor_bodies"][:]
+        lower = bodies[phases == 3][0]  # kLowerPhase (wear_scene.hpp)
+        sliding = last["positions"][lower, 0] - first["positions"][lower, 0]
+        sample = phases <= 1
+        carried = (last["contactor_centres"][sample, 0] - first["contactor_centres"][sample, 0])
+        return {"phase": phases[sample], "height": first["contactor_centres"][sample, 1],
+                "lost": 1.0 - last["contactor_adhesion"][sample],
+                "carried": carried / sliding if sliding != 0 else np.full(sample.sum(), np.nan)}
+
+
+def band_of(height, bands):
+    """Band 0 .. bands - 1 of each disc by its height at t = 0 in the sample's height range."""
+    low, high = height.min(), height.max()
+    return np.minimum(((height - low) / (high - low) * bands).astype(int), bands - 1)
+
+
 def damage_by_height(paths, fifths=5):
     """Prints 1 - beta_i (eq. 7) at the end of the runs, matrix and inclusion discs apart, by
     their height at t = 0 in fifths of the sample (0: at the friction surface)."""
     lost = {(phase, k): [] for phase in (0, 1) for k in range(fifths)}
     for path in paths:
-        with h5py.File(path) as f:
-            names = sorted(f["snapshots"])
-            first, last = f["snapshots"][names[0]], f["snapshots"][names[-1]]
-            phases = first["contactor_phases"][:]
-            heights = first["contactor_centres"][:, 1]
-            adhesion = last["contactor_adhesion"][:]
-        sample = phases <= 1
-        low, high = heights[sample].min(), heights[sample].max()
-        for disc in np.flatnonzero(sample):
-            k = min(int((heights[disc] - low) / (high - low) * fifths), fifths - 1)
-            lost[(phases[disc], k)].append(1.0 - adhesion[disc])
+        discs = end_state(path)
+        for phase, k, value in zip(discs["phase"], band_of(discs["height"], fifths), discs["lost"]):
+            lost[(phase, k)].append(value)
     print(f"\n1 - beta_i at the end by height at t = 0 ({len(paths)} runs; fifth 0 at the friction "
           "surface): matrix discs | inclusion discs")
     for k in range(fifths):
         cells = [f"{np.mean(lost[(p, k)]):.3f} (n = {len(lost[(p, k)])})" if lost[(p, k)]
                  else "-" for p in (0, 1)]
         print(f"  fifth {k}: {cells[0]:>18}  | {cells[1]:>18}")
+
+
+def sheared_layer(paths_by_geometry, bands=10):
+    """Per geometry, by height at t = 0 in tenths of the sample (0: the friction surface): 1 - beta_i
+    and the fraction of the sliding each disc was carried, matrix and inclusion discs apart (means
+    over the runs given). Where the motion is accommodated and whether inclusions travel with it."""
+    for g, paths in paths_by_geometry.items():
+        cells = {}
+        for path in paths:
+            discs = end_state(path)
+            for phase, k, lost, carried in zip(discs["phase"], band_of(discs["height"], bands),
+                                               discs["lost"], discs["carried"]):
+                cells.setdefault((phase, k), []).append((lost, carried))
+        print(f"\nG{g} ({len(paths)} run{'s' * (len(paths) > 1)}), by height at t = 0 in tenths "
+              "(0: friction surface): 1 - beta_i / carried fraction of the sliding")
+        print("  tenth  matrix              inclusions")
+        for k in range(bands):
+            row = [f"{np.mean([c[0] for c in cells[(p, k)]]):.2f} / "
+                   f"{np.mean([c[1] for c in cells[(p, k)]]):.2f} (n {len(cells[(p, k)]):>3})"
+                   if (p, k) in cells else "-" for p in (0, 1)]
+            print(f"  {k:>5}  {row[0]:<18}  {row[1]}")
 
 
 def main():
@@ -229,6 +266,7 @@ def main():
     if seeds != [None]:
         check_ensemble(finals)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
+    sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
 
 
 if __name__ == "__main__":
