@@ -2,8 +2,11 @@
 """The scaled three-geometry study of issue 6 (paper section 3.2, Figs. 8-11): runs the wear case
 for geometries 1 (mixed), 2 (short) and 3 (long inclusions) with the options of
 problems/wear/paper/fig08-11-geometry-G.opts except the size and duration (given here, scaled
-down), then prints the numbers behind each of the paper's findings and whether it holds:
+down), then prints the numbers behind each of the paper's findings and whether it holds, after
+a check that the run is the paper's kind of wear at all:
 
+  0. the sliding is taken at the friction surface: the upper half of the sample stays under the
+     upper body (a sample carried whole by the lower body tears under the upper body instead);
   1. damage(G2) < damage(G1) < damage(G3) at the end, damage = 1 - beta (eq. 8; the paper's
      "beta_G2 < beta_G1 < beta_G3" is written with its beta read as damage, section 3.2);
   2. damage reaches a plateau: its growth over the last quarter is small next to the first half's;
@@ -200,6 +203,39 @@ def band_of(height, bands):
     return np.minimum(((height - low) / (high - low) * bands).astype(int), bands - 1)
 
 
+def where_sliding_is_taken(path, bands=10):
+    """Where a run takes the sliding, from the mean carried fraction by tenth of height at t = 0
+    (0 at the friction surface): returns the fraction at mid-height (tenths 4 and 5), the verdict
+    ("at the friction surface" below 1/3: the upper half stays under the upper body; "under the
+    upper body" above 2/3: the lower body carries the lower half along and the sample tears at
+    its top, which is not the paper's wear; "through the sample" between), and the pair of
+    adjacent tenths across which the fraction drops most, with the fractions below and above."""
+    discs = end_state(path)
+    band = band_of(discs["height"], bands)
+    carried = np.array([np.mean(discs["carried"][band == k]) for k in range(bands)])
+    middle = float(np.mean(discs["carried"][(band == bands // 2 - 1) | (band == bands // 2)]))
+    verdict = ("at the friction surface" if middle < 1 / 3 else
+               "under the upper body" if middle > 2 / 3 else "through the sample")
+    k = int(np.argmax(carried[:-1] - carried[1:]))
+    return middle, verdict, (k, carried[k], carried[k + 1])
+
+
+def report_sliding(paths_by_geometry, bands=10):
+    """Prints where each run takes the sliding and check 0; returns whether all are at the surface."""
+    print("\nwhere the sliding is taken (carried fraction at mid-height; steepest drop between tenths):")
+    verdicts = []
+    for g, path in paths_by_geometry.items():
+        middle, verdict, (k, below, above) = where_sliding_is_taken(path, bands)
+        verdicts.append(verdict)
+        print(f"  G{g}: {middle:.2f}, {verdict}; steepest between tenths {k} and {k + 1} "
+              f"({below:.2f} -> {above:.2f})")
+    at_surface = all(v == "at the friction surface" for v in verdicts)
+    print(("holds     " if at_surface else "DOES NOT  ") +
+          "0. the sliding is taken at the friction surface (carried fraction at mid-height "
+          "< 1/3), every geometry")
+    return at_surface
+
+
 def damage_by_height(paths, fifths=5):
     """Prints 1 - beta_i (eq. 7) at the end of the runs, matrix and inclusion discs apart, by
     their height at t = 0 in fifths of the sample (0: at the friction surface)."""
@@ -256,15 +292,24 @@ def main():
             for g in (1, 2, 3):
                 print(" ".join(command_of(args.delassus, g, args.out, args.extra, seed)))
         return
-    finals = {}
+    finals, at_surface = {}, {}
     for seed in seeds:
         if seed is not None:
             print(f"\n=== seed {seed}")
         series = {g: run(args.delassus, g, args.out, args.extra, args.reuse, seed)
                   for g in (1, 2, 3)}
         finals[seed] = check(series)
+        at_surface[seed] = report_sliding({g: output_of(args.out, g, seed) for g in (1, 2, 3)})
     if seeds != [None]:
         check_ensemble(finals)
+        wearing = [seed for seed in seeds if at_surface[seed]]
+        print(f"\nthe sliding is taken at the friction surface in all three geometries in "
+              f"{len(wearing)} of {len(seeds)} seeds ({', '.join(map(str, wearing)) or 'none'})")
+        if 1 < len(wearing) < len(seeds):
+            print("differences paired by deposition over those seeds only:")
+            for a, b in ((2, 1), (1, 3), (2, 3)):
+                paired = [finals[w][b]["damage"] - finals[w][a]["damage"] for w in wearing]
+                print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
 
