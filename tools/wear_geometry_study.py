@@ -27,6 +27,7 @@ the mean differences exceed their standard errors.
 """
 
 import argparse
+import functools
 import os
 import subprocess
 import sys
@@ -139,6 +140,13 @@ def paired_difference(values):
     return f"{mean:+.4f} +- {error:.4f} ({positive} of {len(values)} positive; {verdict})"
 
 
+def print_geometry_differences(finals, seeds):
+    """The damage differences between geometries, paired by deposition, over the seeds given."""
+    for a, b in ((2, 1), (1, 3), (2, 3)):
+        paired = np.array([finals[s][b]["damage"] - finals[s][a]["damage"] for s in seeds])
+        print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
+
+
 def check_ensemble(finals):
     """finals: {seed: {geometry: {quantity: value}}}. Mean, standard deviation, ranking per seed."""
     seeds = sorted(finals)
@@ -162,9 +170,7 @@ def check_ensemble(finals):
     # mean of the paired differences and its standard error.
     n = len(seeds)
     print("differences paired by deposition: mean +- standard error (positive in how many seeds)")
-    for a, b in ((2, 1), (1, 3), (2, 3)):
-        paired = np.array([finals[s][b]["damage"] - finals[s][a]["damage"] for s in seeds])
-        print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
+    print_geometry_differences(finals, seeds)
     for g in (1, 2, 3):
         paired = np.array([finals[s][g]["mm"] - finals[s][g]["mi"] for s in seeds])
         print(f"G{g}: damage(mm) - damage(mi) = " + paired_difference(paired))
@@ -179,6 +185,7 @@ def check_ensemble(finals):
           f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
 
 
+@functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
 def end_state(path):
     """The sample discs of a run file: phase, height at t = 0, 1 - beta_i at the end (eq. 7), and
     how far each was carried in x, as a fraction of the lower body's sliding (0: stayed under the
@@ -307,9 +314,7 @@ def main():
               f"{len(wearing)} of {len(seeds)} seeds ({', '.join(map(str, wearing)) or 'none'})")
         if 1 < len(wearing) < len(seeds):
             print("differences paired by deposition over those seeds only:")
-            for a, b in ((2, 1), (1, 3), (2, 3)):
-                paired = [finals[w][b]["damage"] - finals[w][a]["damage"] for w in wearing]
-                print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
+            print_geometry_differences(finals, wearing)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
 
