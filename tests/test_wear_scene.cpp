@@ -188,8 +188,10 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   CHECK(bad.status == 1);
   CHECK_THAT(bad.output, Catch::Contains("option -wear_geometry: value 7 is not allowed"));
   // 20 µm across, R̄ = 0.375 µm: three discs of radius 3.75 µm need 22.5 µm.
-  const auto rough = delassus::testing::run_cli("run -scene wear -wear_lower_radius_ratio 10");
-  CHECK(rough.status == 1);
-  CHECK_THAT(rough.output,
-             Catch::Contains("option -wear_lower_radius_ratio: value 10 is not allowed"));
+  for (const std::string body : {"lower", "upper"}) {
+    const std::string option = "-wear_" + body + "_radius_ratio";
+    const auto rough = delassus::testing::run_cli("run -scene wear " + option + " 10");
+    CHECK(rough.status == 1);
+    CHECK_THAT(rough.output, Catch::Contains("option " + option + ": value 10 is not allowed"));
+  }
 }

@@ -36,6 +36,8 @@ PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters
       {"-wear_lower_cohesion", "wear: cohesion gamma sample-lower body, uN", &wear->lower_cohesion},
       {"-wear_lower_radius_ratio", "wear: radius of the lower body's discs over the mean radius",
        &wear->lower_radius_ratio},
+      {"-wear_upper_radius_ratio", "wear: radius of the upper body's discs over the mean radius",
+       &wear->upper_radius_ratio},
       {"-wear_cohesion_distance", "wear: attraction distance d_w, um", &wear->cohesion_distance},
       {"-wear_bonding_distance", "wear: pairs closer than this are bonded at t = 0, um",
        &wear->bonding_distance},

@@ -47,10 +47,10 @@ void check(const WearParameters& p) {
   scene::require(non_negative(p.lower_cohesion), "-wear_lower_cohesion", p.lower_cohesion,
                  ">= 0 (µN)");
   // At least three discs across the period (add_rough_row).
-  scene::require(
-      positive(p.lower_radius_ratio) && p.lower_radius_ratio * p.mean_radius <= p.length / 6.0,
-      "-wear_lower_radius_ratio", p.lower_radius_ratio,
-      "positive and at most L / (6 R) (three discs across the period)");
+  for (const auto& [ratio, name] : {std::pair{p.lower_radius_ratio, "-wear_lower_radius_ratio"},
+                                    std::pair{p.upper_radius_ratio, "-wear_upper_radius_ratio"}})
+    scene::require(positive(ratio) && ratio * p.mean_radius <= p.length / 6.0, name, ratio,
+                   "positive and at most L / (6 R) (three discs across the period)");
   scene::require(non_negative(p.cohesion_distance), "-wear_cohesion_distance", p.cohesion_distance,
                  ">= 0 (µm)");
   scene::require(non_negative(p.bonding_distance), "-wear_bonding_distance", p.bonding_distance,
@@ -217,7 +217,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   state.kinds[lower] = {DofKind::imposed_velocity, DofKind::blocked, DofKind::blocked};
   state.imposed[lower] = DiscVector(p.speed, 0.0, 0.0);
   const int upper = state.bodies();
-  add_rough_row(state, period, p.mean_radius, top + p.mean_radius, p.density, p.depth, kUpperPhase);
+  const double upper_radius = p.upper_radius_ratio * p.mean_radius;
+  add_rough_row(state, period, upper_radius, top + upper_radius, p.density, p.depth, kUpperPhase);
   state.kinds[upper] = {DofKind::blocked, DofKind::imposed_force, DofKind::blocked};
   // F = P L t (MPa · µm² = µN): the load scales with the sample, the pressure is Table 1's.
   state.imposed[upper] = DiscVector(0.0, -p.pressure * period * p.depth, 0.0);

@@ -71,6 +71,8 @@ struct WearParameters {
   // -wear_lower_radius_ratio: radius of the lower body's discs over R̄, i.e. its roughness (the
   // paper does not give it; 1 makes its asperities the sample's size).
   double lower_radius_ratio = 1.0;
+  // -wear_upper_radius_ratio: the same for the upper body's discs (the paper gives none either).
+  double upper_radius_ratio = 1.0;
   double cohesion_distance = 0.05;  // -wear_cohesion_distance: d_w, µm
   double bonding_distance = 0.02;   // -wear_bonding_distance: bond pairs closer, µm
   int seed = 1;                     // -wear_seed
