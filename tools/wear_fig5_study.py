@@ -25,7 +25,8 @@ import sys
 import h5py
 import numpy as np
 
-from wear_geometry_study import SCALED, paired_difference, where_sliding_is_taken
+from wear_geometry_study import (damage_growth, levels_off, paired_difference, paper_run_command,
+                                 where_sliding_is_taken)
 
 MODELS = ("homogeneous-1", "homogeneous-2", "heterogeneous")  # the paper's order of damage
 
@@ -35,10 +36,7 @@ def output_of(out, model, seed):
 
 
 def command_of(delassus, model, out, extra, seed):
-    options_file = os.path.join(os.path.dirname(__file__), "..", "problems", "wear", "paper",
-                                f"fig05-{model}.opts")
-    return [delassus, "run", "-scene", "wear", "-options_file", options_file] + SCALED + extra + \
-        ["-wear_seed", str(seed), "-wear_figures", "0", "-output", output_of(out, model, seed)]
+    return paper_run_command(delassus, f"fig05-{model}", extra, seed, output_of(out, model, seed))
 
 
 def damage_series(path):
@@ -77,9 +75,8 @@ def main():
         for m in MODELS:
             path = output_of(args.out, m, s)
             damage = damage_series(path)
-            n = len(damage)
-            first_half, last_quarter = damage[n // 2] - damage[0], damage[-1] - damage[3 * n // 4]
-            levelled.append(last_quarter < 0.25 * first_half)
+            first_half, last_quarter = damage_growth(damage)
+            levelled.append(levels_off(damage))
             middle, verdict, _ = where_sliding_is_taken(path)
             at_surface.append(verdict == "at the friction surface")
             final[(m, s)] = damage[-1]

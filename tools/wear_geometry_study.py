@@ -43,13 +43,31 @@ def output_of(out, geometry, seed):
     return os.path.join(out, name)
 
 
-def command_of(delassus, geometry, out, extra, seed=None):
+def paper_run_command(delassus, options_name, extra, seed, output):
+    """`delassus run` of problems/wear/paper/<options_name>.opts, scaled (SCALED, then `extra`),
+    on deposition `seed` without figures (None: the default deposition, with them)."""
     options_file = os.path.join(os.path.dirname(__file__), "..", "problems", "wear", "paper",
-                                f"fig08-11-geometry-{geometry}.opts")
-    seeded = [] if seed is None else ["-wear_seed", str(seed)]
+                                f"{options_name}.opts")
+    seeded = [] if seed is None else ["-wear_seed", str(seed), "-wear_figures", "0"]
     return [delassus, "run", "-scene", "wear", "-options_file", options_file] + SCALED + \
-        extra + seeded + ["-wear_figures", "0"] * (seed is not None) + \
-        ["-output", output_of(out, geometry, seed)]
+        extra + seeded + ["-output", output]
+
+
+def command_of(delassus, geometry, out, extra, seed=None):
+    return paper_run_command(delassus, f"fig08-11-geometry-{geometry}", extra, seed,
+                             output_of(out, geometry, seed))
+
+
+def damage_growth(damage):
+    """Growth of a damage series over its first half and over its last quarter."""
+    n = len(damage)
+    return damage[n // 2] - damage[0], damage[-1] - damage[3 * n // 4]
+
+
+def levels_off(damage):
+    """The plateau check: last-quarter growth below a quarter of the first half's."""
+    first_half, last_quarter = damage_growth(damage)
+    return last_quarter < 0.25 * first_half
 
 
 def run(delassus, geometry, out, extra, reuse=False, seed=None):
@@ -76,7 +94,8 @@ def check(series):
     final = {}
     for g, s in series.items():
         n = len(s["damage"])
-        half, quarter, tenth = n // 2, 3 * n // 4, max(1, n // 10)
+        quarter, tenth = 3 * n // 4, max(1, n // 10)
+        first_half, last_quarter = damage_growth(s["damage"])
         final[g] = s["damage"][-1]
         mu_end = np.nanmean(s["friction"][quarter:])
         # Where the sliding goes: V at the friction surface (the sample stays put) or 0 (the
@@ -85,16 +104,15 @@ def check(series):
         slip_end = np.mean(slip[quarter:]) if slip is not None else float("nan")
         print(f"G{g}        {s['damage'][-1]:.4f}  {s['damage_matrix'][-1]:.4f}  "
               f"{s['damage_interface'][-1]:.4f}  {s['damage_inclusion'][-1]:.4f}  "
-              f"{s['damage'][half] - s['damage'][0]:.4f}            "
-              f"{s['damage'][-1] - s['damage'][quarter]:.4f}            {mu_end:.4f}        "
+              f"{first_half:.4f}            "
+              f"{last_quarter:.4f}            {mu_end:.4f}        "
               f"{np.nanmean(s['friction'][:tenth]):.4f}         "
               f"{np.nanmean(s['first_body_qp'][:tenth]):.4f}          "
               f"{np.nanmean(s['third_body_qp'][quarter:]) if np.any(np.isfinite(s['third_body_qp'][quarter:])) else float('nan'):.4f}         "
               f"{s['third_body_thickness'][-1]:.4f}        {slip_end:.4f}")
     checks = []
     checks.append(("1. damage G2 < G1 < G3 at the end", final[2] < final[1] < final[3]))
-    plateau = all(s["damage"][-1] - s["damage"][3 * len(s["damage"]) // 4] <
-                  0.25 * (s["damage"][len(s["damage"]) // 2] - s["damage"][0]) for s in series.values())
+    plateau = all(levels_off(s["damage"]) for s in series.values())
     checks.append(("2. plateau: last-quarter growth < 1/4 of the first half's, every geometry", plateau))
     least = all(s["damage_inclusion"][-1] < min(s["damage_matrix"][-1], s["damage_interface"][-1])
                 for s in series.values())
@@ -168,7 +186,6 @@ def check_ensemble(finals):
     # A seed gives the three geometries the same deposited and compacted discs (only the phases
     # and so the bonds' stiffnesses differ), so the geometries are compared seed by seed: the
     # mean of the paired differences and its standard error.
-    n = len(seeds)
     print("differences paired by deposition: mean +- standard error (positive in how many seeds)")
     print_geometry_differences(finals, seeds)
     for g in (1, 2, 3):
