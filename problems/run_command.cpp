@@ -293,9 +293,7 @@ std::string interrupted_checkpoint_path(const RunFiles& files, const std::string
 class RunRecorder {
  public:
   // `steps`: the scene's number of steps (its last one gets a snapshot; 0: no bound).
-  // `checkpointable`: whether the scene runs its loop from stepper.steps() (every validation
-  // scene; not the wear scene yet).
-  RunRecorder(const RunFiles& files, RunDescription description, int steps, bool checkpointable)
+  RunRecorder(const RunFiles& files, RunDescription description, int steps)
       : files_(files),
         steps_(steps),
         description_(std::move(description)),
@@ -319,11 +317,6 @@ class RunRecorder {
       throw Error(std::string("option ") +
                   (files.checkpoint_every > 0 ? "-checkpoint_every" : "-checkpoint_seconds") +
                   " needs -checkpoint FILE, the file to write");
-    if (!checkpointable && (files.checkpoint || files.restart))
-      throw Error("option " + std::string(files.restart ? "-restart" : "-checkpoint") +
-                  ": -scene " + description_.scene +
-                  " does not support checkpoints yet; scenes drop, incline, column, chain, "
-                  "packing and bond do");
     if (files.restart) {
       restart_.emplace(*files.restart);
       restart_->check_options(description_.scene, description_.command, steps);
@@ -332,7 +325,7 @@ class RunRecorder {
                     "' holds no output (its run had no -output), so a restarted run cannot "
                     "continue one");
     }
-    if (checkpointable) signals_.emplace();
+    signals_.emplace();
   }
 
   SceneObserver observer() {
@@ -592,8 +585,9 @@ int run_run_command() {
   if (help_requested()) return 0;
 
   const std::string& scene = options.scene;
-  RunRecorder recorder(options.files, {scene, 0.0, 0.0, command_line()},
-                       options.stepping_of_scene().steps, true);
+  RunRecorder recorder(options.files,
+                       {scene, 0.0, 0.0, command_line(), scene == "wear" ? kWearPhaseNames : ""},
+                       options.stepping_of_scene().steps);
   try {
     run_scene(options, solver, recorder);
   } catch (const RunInterrupted& interrupted) {

@@ -142,6 +142,8 @@ RunOutput::RunOutput(std::string path, const RunDescription& description, const 
     if (!run || !steps || !snapshots) fail(path_, "groups /run, /steps, /snapshots");
     string_attribute(path_, run.get(), "scene", description.scene);
     string_attribute(path_, run.get(), "command", description.command);
+    if (!description.phase_names.empty())
+      string_attribute(path_, run.get(), "phase_names", description.phase_names);
     scalar_attribute(path_, run.get(), "time_step", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                      description.time_step);
     scalar_attribute(path_, run.get(), "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,

@@ -1,7 +1,7 @@
 #pragma once
 // The HDF5 file of a run (`delassus run … -output RUN.h5`, DESIGN.md "Files"):
 //   /run            attributes: scene, time_step, theta, bodies, contactors, command (the
-//                   options it ran with)
+//                   options it ran with), and phase_names where a scene has several phases
 //   /steps/<name>   one row per step, appended as the run goes: step, time, contacts, added,
 //                   removed, pattern_reused, solved, iterations, error, seconds_detect,
 //                   seconds_assemble, seconds_solve, seconds_update (1D, chunked, extendible),
@@ -45,6 +45,9 @@ struct RunDescription {
   double time_step = 0.0;
   double theta = 0.0;
   std::string command;  // the options of the run, as one line
+  // What contactor_phases 0, 1, … mean, comma-separated (the wear scene's
+  // "matrix,inclusion,upper_body,lower_body"); empty for scenes of one phase: not written.
+  std::string phase_names;
 };
 
 class RunOutput {

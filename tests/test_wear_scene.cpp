@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -184,6 +185,13 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   for (const char* name : {"/scene/time", "/scene/damage", "/scene/friction", "/scene/third_body",
                            "/scene/interface_qp", "/scene/friction_surface_slip"})
     CHECK(delassus::testing::read_dataset<double>(output, name).size() == 5);
+  // contactor_phases is read by its names (tools/wear_phases.py): the numbers of wear_scene.hpp.
+  CHECK(delassus::testing::read_string_attribute(output, "/run", "phase_names") ==
+        "matrix,inclusion,upper_body,lower_body");
+  const auto phases =
+      delassus::testing::read_dataset<int>(output, "/snapshots/000000/contactor_phases");
+  for (const int phase : {kMatrixPhase, kInclusionPhase, kUpperPhase, kLowerPhase})
+    CHECK(std::count(phases.begin(), phases.end(), phase) > 0);
   const auto bad = delassus::testing::run_cli("run -scene wear -wear_geometry 7");
   CHECK(bad.status == 1);
   CHECK_THAT(bad.output, Catch::Contains("option -wear_geometry: value 7 is not allowed"));

@@ -18,6 +18,8 @@ from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 import numpy as np  # noqa: E402
 
+from wear_phases import wear_phases  # noqa: E402
+
 
 def main():
     path, prefix = sys.argv[1], sys.argv[2]
@@ -35,6 +37,7 @@ def main():
             snapshots.append(({key: group[key][:] for key in group}, float(group.attrs["time"])))
         command = f["run"].attrs["command"]
         command = command.decode() if isinstance(command, bytes) else str(command)
+        phase = wear_phases(f)
     time = scene["time"]
 
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7.5), sharex=True)
@@ -76,15 +79,15 @@ def main():
         centres = snapshot["contactor_centres"].copy()
         radii = snapshot["contactor_radii"]
         phases = snapshot["contactor_phases"]
-        sample = np.flatnonzero(phases <= 1)
+        sample = np.flatnonzero(np.isin(phases, [phase["matrix"], phase["inclusion"]]))
         if "contactor_adhesion" in snapshot:
             values = snapshot["contactor_adhesion"][sample]
         else:
             adhesion = scene["particle_adhesion"]
             values = adhesion[sample] if len(adhesion) == len(sample) else np.ones(len(sample))
         # Positions are unwrapped (periodic x): wrap them into one period, that of the upper
-        # body's row of touching discs (phase 2), 2 r per disc.
-        upper = np.flatnonzero(phases == 2)
+        # body's row of touching discs, 2 r per disc.
+        upper = np.flatnonzero(phases == phase["upper_body"])
         if len(upper) > 0:
             centres[:, 0] = np.mod(centres[:, 0], 2.0 * radii[upper].sum())
         discs = [Circle(centres[c], radii[c]) for c in sample]
@@ -92,10 +95,11 @@ def main():
         collection.set_array(values)
         collection.set_clim(0.0, 1.0)
         axis.add_collection(collection)
-        inclusions = [Circle(centres[c], 0.35 * radii[c]) for c in np.flatnonzero(phases == 1)]
+        inclusions = [Circle(centres[c], 0.35 * radii[c]) for c in np.flatnonzero(phases == phase["inclusion"])]
         axis.add_collection(PatchCollection(inclusions, facecolor="white", edgecolor="none",
                                             alpha=0.6))
-        bodies = [Circle(centres[c], radii[c]) for c in np.flatnonzero(phases >= 2)]
+        bodies = [Circle(centres[c], radii[c]) for c in np.flatnonzero(
+            np.isin(phases, [phase["upper_body"], phase["lower_body"]]))]
         axis.add_collection(PatchCollection(bodies, facecolor="0.6", edgecolor="none"))
         axis.set_aspect("equal")
         axis.autoscale_view()

@@ -35,6 +35,8 @@ import sys
 import h5py
 import numpy as np
 
+from wear_phases import wear_phases
+
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
 
@@ -204,7 +206,7 @@ def check_ensemble(finals):
 
 @functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
 def end_state(path):
-    """The sample discs of a run file: phase, height at t = 0, 1 - beta_i at the end (eq. 7), and
+    """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0, 1 - beta_i at the end (eq. 7), and
     how far each was carried in x, as a fraction of the lower body's sliding (0: stayed under the
     upper body, whose x is fixed; 1: moved with the lower body)."""
     with h5py.File(path) as f:
@@ -212,11 +214,13 @@ def end_state(path):
         first, last = f["snapshots"][names[0]], f["snapshots"][names[-1]]
         phases = first["contactor_phases"][:]
         bodies = first["contactor_bodies"][:]
-        lower = bodies[phases == 3][0]  # kLowerPhase (wear_scene.hpp)
+        phase = wear_phases(f)
+        lower = bodies[phases == phase["lower_body"]][0]
         sliding = last["positions"][lower, 0] - first["positions"][lower, 0]
-        sample = phases <= 1
+        sample = np.isin(phases, [phase["matrix"], phase["inclusion"]])
         carried = (last["contactor_centres"][sample, 0] - first["contactor_centres"][sample, 0])
-        return {"phase": phases[sample], "height": first["contactor_centres"][sample, 1],
+        return {"inclusion": (phases[sample] == phase["inclusion"]).astype(int),
+                "height": first["contactor_centres"][sample, 1],
                 "lost": 1.0 - last["contactor_adhesion"][sample],
                 "carried": carried / sliding if sliding != 0 else np.full(sample.sum(), np.nan)}
 
@@ -263,11 +267,12 @@ def report_sliding(paths_by_geometry, bands=10):
 def damage_by_height(paths, fifths=5):
     """Prints 1 - beta_i (eq. 7) at the end of the runs, matrix and inclusion discs apart, by
     their height at t = 0 in fifths of the sample (0: at the friction surface)."""
-    lost = {(phase, k): [] for phase in (0, 1) for k in range(fifths)}
+    lost = {(inclusion, k): [] for inclusion in (0, 1) for k in range(fifths)}
     for path in paths:
         discs = end_state(path)
-        for phase, k, value in zip(discs["phase"], band_of(discs["height"], fifths), discs["lost"]):
-            lost[(phase, k)].append(value)
+        for inclusion, k, value in zip(discs["inclusion"], band_of(discs["height"], fifths),
+                                       discs["lost"]):
+            lost[(inclusion, k)].append(value)
     print(f"\n1 - beta_i at the end by height at t = 0 ({len(paths)} runs; fifth 0 at the friction "
           "surface): matrix discs | inclusion discs")
     for k in range(fifths):
@@ -284,9 +289,10 @@ def sheared_layer(paths_by_geometry, bands=10):
         cells = {}
         for path in paths:
             discs = end_state(path)
-            for phase, k, lost, carried in zip(discs["phase"], band_of(discs["height"], bands),
-                                               discs["lost"], discs["carried"]):
-                cells.setdefault((phase, k), []).append((lost, carried))
+            for inclusion, k, lost, carried in zip(discs["inclusion"],
+                                                   band_of(discs["height"], bands), discs["lost"],
+                                                   discs["carried"]):
+                cells.setdefault((inclusion, k), []).append((lost, carried))
         print(f"\nG{g} ({len(paths)} run{'s' * (len(paths) > 1)}), by height at t = 0 in tenths "
               "(0: friction surface): 1 - beta_i / carried fraction of the sliding")
         print("  tenth  matrix              inclusions")

@@ -40,6 +40,9 @@ inline constexpr int kMatrixPhase = 0;
 inline constexpr int kInclusionPhase = 1;
 inline constexpr int kUpperPhase = 2;
 inline constexpr int kLowerPhase = 3;
+// The phases' names, by number, as the run file's /run attribute phase_names gives them to
+// readers of contactor_phases (tools/, ParaView users).
+inline constexpr const char* kWearPhaseNames = "matrix,inclusion,upper_body,lower_body";
 
 struct WearParameters {
   SceneStepping stepping{1500, 1e-4, 0.5};  // h = 1e-4 µs = 1e-10 s, the paper's
