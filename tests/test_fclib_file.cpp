@@ -5,13 +5,12 @@
 #include "laws/cohesive_contact_law.hpp"
 #include "laws/cohesive_zone_law.hpp"
 #include "laws/law_record.hpp"
+#include "scratch_directory.hpp"
 #include "shared_data.hpp"
 #include "solvers/error.hpp"
 #include "solvers/fclib_file.hpp"
 #include "solvers/hdf5_file.hpp"
 #include "solvers/vector_values.hpp"
-
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 
@@ -26,6 +25,7 @@
 #include <vector>
 
 using namespace delassus;
+using delassus::testing::TemporaryDirectory;
 namespace fs = std::filesystem;
 
 // The call throws a delassus::Error, on one line, whose message contains `part`.
@@ -37,32 +37,6 @@ namespace fs = std::filesystem;
   } while (false)
 
 namespace {
-
-// A fresh folder under the system's temporary directory, removed with everything in it.
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("delassus-fclib-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  TemporaryDirectory(const TemporaryDirectory&) = delete;
-  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
-  ~TemporaryDirectory() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::size_t entry_count() const {
-    return static_cast<std::size_t>(
-        std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
-  }
-
- private:
-  fs::path path_;
-};
 
 struct Entry {
   PetscInt row, column;
