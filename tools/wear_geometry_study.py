@@ -18,6 +18,7 @@ a check that the run is the paper's kind of wear at all:
     tools/wear_geometry_study.py --print-commands [...]   # the runs, to start them in parallel
     tools/wear_geometry_study.py --reuse [...]            # then the checks on their files
     tools/wear_geometry_study.py --seeds 1,2,3 [...]      # an ensemble: each geometry per seed
+    tools/wear_geometry_study.py --figure F.png [...]     # also damage(t) per seed (Fig. 8)
 
 A run breaks its bonds one by one and is chaotic: the default run's damage at 0.15 us moves from
 0.53 to 0.41 when only the sparse LU package changes. One run per geometry cannot rank them, so
@@ -303,6 +304,56 @@ def sheared_layer(paths_by_geometry, bands=10):
             print(f"  {k:>5}  {row[0]:<18}  {row[1]}")
 
 
+def shared_options(path):
+    """The options a run file's /run command holds, less those that differ between the runs of a
+    study (file names, seed, geometry, restarts) or along one (-steps: a restarted run keeps
+    the command of its first piece)."""
+    with h5py.File(path) as f:
+        command = f["run"].attrs["command"]
+    words = (command.decode() if isinstance(command, bytes) else str(command)).split()
+    own = {"-output", "-wear_seed", "-wear_geometry", "-restart", "-checkpoint",
+           "-checkpoint_every", "-wear_figures", "-steps"}
+    kept, k = [], 0
+    while k < len(words):
+        takes_value = k + 1 < len(words) and not words[k + 1].startswith("-")
+        if words[k] not in own:
+            kept += words[k:k + 1 + takes_value]
+        k += 1 + takes_value
+    return " ".join(kept)
+
+
+def draw_damage_figure(series_by_seed, path, note):
+    """The paper's Fig. 8 from the study's runs: global damage 1 - beta (eq. 8) against time for
+    the three geometries, one panel per deposition. `note` (the runs' options) heads it."""
+    import textwrap
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    seeds = list(series_by_seed)
+    columns = min(len(seeds), 2)
+    rows = (len(seeds) + columns - 1) // columns
+    figure, axes = plt.subplots(rows, columns, figsize=(5.5 * columns, 3.6 * rows), squeeze=False,
+                                sharex=True, sharey=True)
+    for axis, seed in zip(axes.flat, seeds):
+        for g, label in ((1, "G1 mixed"), (2, "G2 short"), (3, "G3 long")):
+            s = series_by_seed[seed][g]
+            axis.plot(s["time"], s["damage"], label=label)
+        axis.set_title("one deposition" if seed is None else f"seed {seed}", fontsize=9)
+        axis.grid(alpha=0.3)
+    for axis in axes.flat[len(seeds):]:
+        axis.set_visible(False)
+    for axis in axes[-1, :]:
+        axis.set_xlabel("time (µs)")
+    for axis in axes[:, 0]:
+        axis.set_ylabel("damage 1 - β")
+    axes[0, 0].legend(fontsize=8)
+    figure.suptitle("\n".join(textwrap.wrap(note, 40 + 55 * columns)), fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    print(f"wrote {path}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--delassus", default="build/delassus")
@@ -313,6 +364,9 @@ def main():
                         help="print the three run commands (to run them in parallel) and stop")
     parser.add_argument("--seeds", default="",
                         help="comma-separated deposition seeds: an ensemble of 3 runs per seed")
+    parser.add_argument("--figure", default="",
+                        help="also draw damage against time, the three geometries per seed, to "
+                             "this PNG (the paper's Fig. 8)")
     parser.add_argument("extra", nargs="*")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
@@ -322,12 +376,13 @@ def main():
             for g in (1, 2, 3):
                 print(" ".join(command_of(args.delassus, g, args.out, args.extra, seed)))
         return
-    finals, at_surface = {}, {}
+    finals, at_surface, series_by_seed = {}, {}, {}
     for seed in seeds:
         if seed is not None:
             print(f"\n=== seed {seed}")
         series = {g: run(args.delassus, g, args.out, args.extra, args.reuse, seed)
                   for g in (1, 2, 3)}
+        series_by_seed[seed] = series
         finals[seed] = check(series)
         at_surface[seed] = report_sliding({g: output_of(args.out, g, seed) for g in (1, 2, 3)})
     if seeds != [None]:
@@ -340,6 +395,8 @@ def main():
             print_geometry_differences(finals, wearing)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
+    if args.figure:
+        draw_damage_figure(series_by_seed, args.figure, shared_options(output_of(args.out, 1, seeds[0])))
 
 
 if __name__ == "__main__":
