@@ -185,7 +185,7 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   for (const char* name : {"/scene/time", "/scene/damage", "/scene/friction", "/scene/third_body",
                            "/scene/interface_qp", "/scene/friction_surface_slip"})
     CHECK(delassus::testing::read_dataset<double>(output, name).size() == 5);
-  // contactor_phases is read by its names (tools/wear_phases.py): the numbers of wear_scene.hpp.
+  // contactor_phases is read by its names (tools/wear_run_file.py): the numbers of wear_scene.hpp.
   CHECK(delassus::testing::read_string_attribute(output, "/run", "phase_names") ==
         "matrix,inclusion,upper_body,lower_body");
   const auto phases =

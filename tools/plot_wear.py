@@ -18,7 +18,7 @@ from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 import numpy as np  # noqa: E402
 
-from wear_phases import wear_phases  # noqa: E402
+from wear_run_file import run_text, wear_phases  # noqa: E402
 
 
 def main():
@@ -35,8 +35,7 @@ def main():
         for name in dict.fromkeys(chosen):
             group = f["snapshots"][name]
             snapshots.append(({key: group[key][:] for key in group}, float(group.attrs["time"])))
-        command = f["run"].attrs["command"]
-        command = command.decode() if isinstance(command, bytes) else str(command)
+        command = run_text(f, "command")
         phase = wear_phases(f)
     time = scene["time"]
 
@@ -95,7 +94,8 @@ def main():
         collection.set_array(values)
         collection.set_clim(0.0, 1.0)
         axis.add_collection(collection)
-        inclusions = [Circle(centres[c], 0.35 * radii[c]) for c in np.flatnonzero(phases == phase["inclusion"])]
+        inclusions = [Circle(centres[c], 0.35 * radii[c])
+                      for c in np.flatnonzero(phases == phase["inclusion"])]
         axis.add_collection(PatchCollection(inclusions, facecolor="white", edgecolor="none",
                                             alpha=0.6))
         bodies = [Circle(centres[c], radii[c]) for c in np.flatnonzero(

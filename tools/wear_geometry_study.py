@@ -36,7 +36,7 @@ import sys
 import h5py
 import numpy as np
 
-from wear_phases import wear_phases
+from wear_run_file import run_text, wear_phases
 
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
@@ -207,9 +207,9 @@ def check_ensemble(finals):
 
 @functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
 def end_state(path):
-    """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0, 1 - beta_i at the end (eq. 7), and
-    how far each was carried in x, as a fraction of the lower body's sliding (0: stayed under the
-    upper body, whose x is fixed; 1: moved with the lower body)."""
+    """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0, 1 - beta_i at
+    the end (eq. 7), and how far each was carried in x, as a fraction of the lower body's sliding
+    (0: stayed under the upper body, whose x is fixed; 1: moved with the lower body)."""
     with h5py.File(path) as f:
         names = sorted(f["snapshots"])
         first, last = f["snapshots"][names[0]], f["snapshots"][names[-1]]
@@ -304,18 +304,26 @@ def sheared_layer(paths_by_geometry, bands=10):
             print(f"  {k:>5}  {row[0]:<18}  {row[1]}")
 
 
+def is_option(word):
+    """An option's name (-x), not a value (a negative number such as -1 or -.5e3 is a value)."""
+    try:
+        float(word)
+        return False
+    except ValueError:
+        return word.startswith("-")
+
+
 def shared_options(path):
     """The options a run file's /run command holds, less those that differ between the runs of a
     study (file names, seed, geometry, restarts) or along one (-steps: a restarted run keeps
     the command of its first piece)."""
     with h5py.File(path) as f:
-        command = f["run"].attrs["command"]
-    words = (command.decode() if isinstance(command, bytes) else str(command)).split()
+        words = run_text(f, "command").split()
     own = {"-output", "-wear_seed", "-wear_geometry", "-restart", "-checkpoint",
            "-checkpoint_every", "-wear_figures", "-steps"}
     kept, k = [], 0
     while k < len(words):
-        takes_value = k + 1 < len(words) and not words[k + 1].startswith("-")
+        takes_value = k + 1 < len(words) and not is_option(words[k + 1])
         if words[k] not in own:
             kept += words[k:k + 1 + takes_value]
         k += 1 + takes_value
@@ -396,7 +404,8 @@ def main():
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
     if args.figure:
-        draw_damage_figure(series_by_seed, args.figure, shared_options(output_of(args.out, 1, seeds[0])))
+        draw_damage_figure(series_by_seed, args.figure,
+                           shared_options(output_of(args.out, 1, seeds[0])))
 
 
 if __name__ == "__main__":
