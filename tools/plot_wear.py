@@ -7,7 +7,7 @@ paper's Fig. 10). Writes PREFIX-damage.png and PREFIX-particles.png.
     tools/plot_wear.py RUN.h5 PREFIX
 """
 
-import sys
+import argparse
 
 import h5py
 import matplotlib
@@ -22,8 +22,16 @@ from wear_run_file import run_text, wear_phases  # noqa: E402
 
 
 def main():
-    path, prefix = sys.argv[1], sys.argv[2]
-    with h5py.File(path) as f:
+    parser = argparse.ArgumentParser(description="Figures of a wear run's HDF5 file.")
+    parser.add_argument("run", help="the run file (delassus run -scene wear -output RUN.h5)")
+    parser.add_argument("prefix", help="writes PREFIX-damage.png and PREFIX-particles.png")
+    arguments = parser.parse_args()
+    path, prefix = arguments.run, arguments.prefix
+    try:
+        run_file = h5py.File(path, "r")
+    except OSError as error:
+        parser.error(f"cannot read the run file '{path}': {error}")
+    with run_file as f:
         scene = {key: f["scene"][key][:] for key in f["scene"]}
         # Up to four snapshots carrying β_i (contactor_adhesion), evenly spread, the last
         # included (the paper's Fig. 10); else the last snapshot with the final β_i.
