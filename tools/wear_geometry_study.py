@@ -19,6 +19,7 @@ a check that the run is the paper's kind of wear at all:
     tools/wear_geometry_study.py --reuse [...]            # then the checks on their files
     tools/wear_geometry_study.py --seeds 1,2,3 [...]      # an ensemble: each geometry per seed
     tools/wear_geometry_study.py --figure F.png [...]     # also damage(t) per seed (Fig. 8)
+    tools/wear_geometry_study.py --times 40,70 [...]      # also the damage and ranking then
 
 A run breaks its bonds one by one and is chaotic: the default run's damage at 0.15 us moves from
 0.53 to 0.41 when only the sparse LU package changes. One run per geometry cannot rank them, so
@@ -205,6 +206,24 @@ def check_ensemble(finals):
           f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
 
 
+def print_damage_at_times(series_by_seed, times):
+    """Damage per seed and geometry at each of `times` (us), and the paired differences there:
+    how the ranking evolves along runs carried on from checkpoints."""
+    seeds = sorted(series_by_seed)
+    for when in times:
+        ends = [series[g]["time"][-1] for series in series_by_seed.values() for g in (1, 2, 3)]
+        if when > min(ends) + 1e-9:
+            print(f"\nat t = {when:g} us: not reached by every run (shortest {min(ends):g} us)")
+            continue
+        at = {seed: {g: {"damage": float(np.interp(when, series[g]["time"], series[g]["damage"]))}
+                     for g in (1, 2, 3)} for seed, series in series_by_seed.items()}
+        print(f"\nat t = {when:g} us, damage G1 / G2 / G3: " + "; ".join(
+            f"seed {seed} " + " / ".join(f"{at[seed][g]['damage']:.3f}" for g in (1, 2, 3))
+            for seed in seeds))
+        if len(seeds) > 1:
+            print_geometry_differences(at, seeds)
+
+
 @functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
 def end_state(path):
     """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0, 1 - beta_i at
@@ -375,10 +394,17 @@ def main():
     parser.add_argument("--figure", default="",
                         help="also draw damage against time, the three geometries per seed, to "
                              "this PNG (the paper's Fig. 8)")
+    parser.add_argument("--times", default="",
+                        help="comma-separated times (us): also print the damage of every run "
+                             "and the paired differences at each")
     parser.add_argument("extra", nargs="*")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     seeds = [int(s) for s in args.seeds.split(",") if s] or [None]
+    try:
+        times = [float(t) for t in args.times.split(",") if t]
+    except ValueError:
+        parser.error(f"--times {args.times}: must be comma-separated numbers (us)")
     if args.print_commands:
         for seed in seeds:
             for g in (1, 2, 3):
@@ -403,6 +429,8 @@ def main():
             print_geometry_differences(finals, wearing)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
+    if args.times:
+        print_damage_at_times(series_by_seed, times)
     if args.figure:
         draw_damage_figure(series_by_seed, args.figure,
                            shared_options(output_of(args.out, 1, seeds[0])))
