@@ -210,10 +210,10 @@ def print_damage_at_times(series_by_seed, times):
     """Damage per seed and geometry at each of `times` (us), and the paired differences there:
     how the ranking evolves along runs carried on from checkpoints."""
     seeds = sorted(series_by_seed)
+    shortest = min(series[g]["time"][-1] for series in series_by_seed.values() for g in (1, 2, 3))
     for when in times:
-        ends = [series[g]["time"][-1] for series in series_by_seed.values() for g in (1, 2, 3)]
-        if when > min(ends) + 1e-9:
-            print(f"\nat t = {when:g} us: not reached by every run (shortest {min(ends):g} us)")
+        if when > shortest + 1e-9:
+            print(f"\nat t = {when:g} us: not reached by every run (shortest {shortest:g} us)")
             continue
         at = {seed: {g: {"damage": float(np.interp(when, series[g]["time"], series[g]["damage"]))}
                      for g in (1, 2, 3)} for seed, series in series_by_seed.items()}
@@ -399,12 +399,12 @@ def main():
                              "and the paired differences at each")
     parser.add_argument("extra", nargs="*")
     args = parser.parse_args()
-    os.makedirs(args.out, exist_ok=True)
-    seeds = [int(s) for s in args.seeds.split(",") if s] or [None]
     try:
         times = [float(t) for t in args.times.split(",") if t]
     except ValueError:
         parser.error(f"--times {args.times}: must be comma-separated numbers (us)")
+    os.makedirs(args.out, exist_ok=True)
+    seeds = [int(s) for s in args.seeds.split(",") if s] or [None]
     if args.print_commands:
         for seed in seeds:
             for g in (1, 2, 3):
@@ -429,7 +429,7 @@ def main():
             print_geometry_differences(finals, wearing)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
-    if args.times:
+    if times:
         print_damage_at_times(series_by_seed, times)
     if args.figure:
         draw_damage_figure(series_by_seed, args.figure,
