@@ -49,6 +49,8 @@ stage "3/3 libFuzzer targets, ${fuzz_seconds} s each ($fuzz_dir)"
 cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELASSUS_FUZZ=ON -DBUILD_TESTING=OFF \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
 cmake --build "$fuzz_dir" -j"$jobs" --target fclib_fuzzer lcp_fuzzer options_fuzzer
+source_dir=$PWD
+fuzz_abs=$(cd "$fuzz_dir" && pwd)
 for name in fclib lcp options; do
   # New inputs go to the build folder's corpus; the committed seeds are only read.
   mkdir -p "$fuzz_dir/fuzz/corpus/$name" "$fuzz_dir/fuzz/artifacts/$name"
@@ -61,11 +63,16 @@ for name in fclib lcp options; do
   # the size a corrupt local heap claims (3 GB in the seed local-heap-of-3-gb.hdf5) and never
   # touches it before the read fails; memory in use is still bounded by -rss_limit_mb. A crash,
   # undefined behaviour, a hang (-timeout) or a resident size above 2 GB fails the stage.
-  ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-    "$fuzz_dir/fuzz/${name}_fuzzer" -max_total_time="$fuzz_seconds" -timeout=25 \
-    -rss_limit_mb=2048 -malloc_limit_mb=65536 -detect_leaks=0 -close_fd_mask=1 -print_final_stats=1 \
-    -artifact_prefix="$fuzz_dir/fuzz/artifacts/$name/" \
-    "$fuzz_dir/fuzz/corpus/$name" "tests/fuzz/corpus/$name"
+  # Run from a scratch folder: PETSc writes what a fuzzed viewer option names (a bare
+  # "binary" viewer makes ./binaryoutput) into the working directory, which must not be the
+  # source tree.
+  mkdir -p "$fuzz_dir/fuzz/work/$name"
+  (cd "$fuzz_dir/fuzz/work/$name" &&
+    ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
+      "$fuzz_abs/fuzz/${name}_fuzzer" -max_total_time="$fuzz_seconds" -timeout=25 \
+      -rss_limit_mb=2048 -malloc_limit_mb=65536 -detect_leaks=0 -close_fd_mask=1 -print_final_stats=1 \
+      -artifact_prefix="$fuzz_abs/fuzz/artifacts/$name/" \
+      "$fuzz_abs/fuzz/corpus/$name" "$source_dir/tests/fuzz/corpus/$name")
 done
 stage_done
 
