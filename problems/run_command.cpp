@@ -554,6 +554,8 @@ void run_scene(const RunOptions& options, ContactSolver& solver, RunRecorder& re
         options.wear.settle_steps, r.settle_iterations, r.settle_descent, r.settle_speed);
     print_totals(r.totals);
     recorder.scene_series("particle_adhesion", r.particle_adhesion);
+    recorder.scene_series("bonds_per_class",
+                          std::vector<double>(r.bonds_per_class.begin(), r.bonds_per_class.end()));
     recorder.finish();
     if (options.files.output && options.wear_figures) draw_wear_figures(*options.files.output);
   } else {

@@ -247,6 +247,7 @@ TEST_CASE("two runs with the same options write identical datasets", "[run_files
                                              "/scene/damage",
                                              "/scene/friction",
                                              "/scene/particle_adhesion",
+                                             "/scene/bonds_per_class",
                                              "/snapshots/000005/positions",
                                              "/snapshots/000015/positions",
                                              "/snapshots/000015/velocities",

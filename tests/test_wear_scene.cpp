@@ -32,6 +32,10 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
   CHECK(r.inclusion_discs < 0.20 * r.discs);
   // Every touching pair of the settled bed is bonded: at least two per disc (each rests on two).
   CHECK(r.bonds >= 2 * r.discs - 30);
+  // The classes partition the bonds; the sample is bonded to the upper body.
+  const auto& classes = r.bonds_per_class;
+  CHECK(classes[0] + classes[1] + classes[2] + classes[3] == r.bonds);
+  for (const int count : classes) CHECK(count > 0);
   REQUIRE(r.series.size() == 30);
   double previous = 0.0;
   for (const WearMeasures& m : r.series) {
@@ -41,6 +45,12 @@ TEST_CASE("a short wear run: bonds, phases, measures in range", "[wear]") {
       CHECK(d >= 0.0);
       CHECK(d <= 1.0);
     }
+    // Eq. 8 is the count-weighted mean of the classes: the three sample classes' broken
+    // bonds, plus at most all of the sample–upper body class.
+    const double sample_broken = classes[0] * m.damage_matrix + classes[1] * m.damage_interface +
+                                 classes[2] * m.damage_inclusion;
+    CHECK(m.damage * r.bonds >= sample_broken - 1e-9);
+    CHECK(m.damage * r.bonds <= sample_broken + classes[3] + 1e-9);
     CHECK(std::isfinite(m.friction));
     CHECK(std::isfinite(m.friction_surface_slip));
     CHECK(m.third_body >= 0);

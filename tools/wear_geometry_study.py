@@ -224,6 +224,51 @@ def print_damage_at_times(series_by_seed, times):
             print_geometry_differences(at, seeds)
 
 
+CLASSES = ("mm", "mi", "ii", "upper")  # the order of /scene/bonds_per_class
+
+
+def damage_shares(scene):
+    """Each bond class's share of the global damage at the end (eq. 8 is the count-weighted mean
+    of the classes): n_k damage_k / n for matrix-matrix, matrix-inclusion, inclusion-inclusion,
+    and the sample-upper body bonds (the rest of the damage, as they have no series). None for
+    run files older than /scene/bonds_per_class."""
+    if "bonds_per_class" not in scene:
+        return None
+    counts = scene["bonds_per_class"]
+    total = counts.sum()
+    shares = {k: counts[i] * scene[name][-1] / total for i, (k, name) in enumerate(
+        zip(CLASSES[:3], ("damage_matrix", "damage_interface", "damage_inclusion")))}
+    # + 0.0: a rounding residue of -1e-17 is printed as 0, not -0.
+    shares["upper"] = float(np.round(scene["damage"][-1] - sum(shares.values()), 12)) + 0.0
+    return shares, counts / total
+
+
+def print_damage_shares(series_by_seed):
+    """Per run, each bond class's fraction of the bonds and its share of the final damage; then,
+    paired by deposition, which classes make the differences between the geometries."""
+    shares = {}
+    print("\nbond classes: fraction of the bonds at t = 0 / share of the final damage "
+          "(mm, mi, ii, sample-upper body)")
+    for seed, series in series_by_seed.items():
+        for g in (1, 2, 3):
+            found = damage_shares(series[g])
+            if found is None:
+                print("  (run files without /scene/bonds_per_class: no shares)")
+                return
+            shares[(seed, g)], fractions = found
+            print(f"  seed {seed} G{g}: " + ", ".join(
+                f"{k} {fractions[i]:.3f} / {shares[(seed, g)][k]:.4f}"
+                for i, k in enumerate(CLASSES)))
+    seeds = sorted(series_by_seed)
+    if len(seeds) < 2:
+        return
+    print("differences of the shares, paired by deposition:")
+    for a, b in ((2, 1), (1, 3), (2, 3)):
+        print(f"  G{b} - G{a}: " + "; ".join(
+            f"{k} " + paired_difference([shares[(s, b)][k] - shares[(s, a)][k] for s in seeds])
+            for k in CLASSES[:2]))
+
+
 @functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
 def end_state(path):
     """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0, 1 - beta_i at
@@ -429,6 +474,7 @@ def main():
             print_geometry_differences(finals, wearing)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
+    print_damage_shares(series_by_seed)
     if times:
         print_damage_at_times(series_by_seed, times)
     if args.figure:

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -302,6 +303,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
       if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
       if (sample_pair(contact.key) >= 0) ++bonds_pair[sample_pair(contact.key)];
     }
+  std::copy(std::begin(bonds_pair), std::end(bonds_pair), result.bonds_per_class.begin());
+  result.bonds_per_class[3] = result.bonds - bonds_pair[0] - bonds_pair[1] - bonds_pair[2];
   observer.start(stepper);
   const double h = p.stepping.time_step;
   std::vector<double> adhesion_sum(result.discs), contactor_adhesion;

@@ -29,6 +29,7 @@
 #include "problems/validation/validation_scenes.hpp"
 #include "solvers/contact_solver.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -108,6 +109,10 @@ struct WearMeasures {
 
 struct WearResult {
   int discs = 0, inclusion_discs = 0, bonds = 0, contacts = 0;
+  // n⁰ of each class of the bonds (of `bonds`) made at t = 0: matrix–matrix, matrix–inclusion,
+  // inclusion–inclusion, sample–upper body. A class's share of the global damage (eq. 8) is
+  // its count times its damage over `bonds`.
+  std::array<int, 4> bonds_per_class = {0, 0, 0, 0};
   std::vector<WearMeasures> series;  // one per step
   // β_i of each sample disc at the end (eq. 7: Σ β_α / n_i⁰ over its initial bonds; 1 for a
   // disc that had none), in the order of the discs (contactors 0 .. discs − 1).
