@@ -39,6 +39,9 @@ import numpy as np
 
 from wear_run_file import run_text, wear_phases
 
+# The paired differences reported, as (a, b) for damage(Gb) - damage(Ga): G1 - G2, G3 - G1, G3 - G2.
+GEOMETRY_PAIRS = ((2, 1), (1, 3), (2, 3))
+
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
 
@@ -164,7 +167,7 @@ def paired_difference(values):
 
 def print_geometry_differences(finals, seeds):
     """The damage differences between geometries, paired by deposition, over the seeds given."""
-    for a, b in ((2, 1), (1, 3), (2, 3)):
+    for a, b in GEOMETRY_PAIRS:
         paired = np.array([finals[s][b]["damage"] - finals[s][a]["damage"] for s in seeds])
         print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
 
@@ -263,7 +266,7 @@ def print_damage_shares(series_by_seed):
     if len(seeds) < 2:
         return
     print("differences of the shares, paired by deposition:")
-    for a, b in ((2, 1), (1, 3), (2, 3)):
+    for a, b in GEOMETRY_PAIRS:
         print(f"  G{b} - G{a}: " + "; ".join(
             f"{k} " + paired_difference([shares[(s, b)][k] - shares[(s, a)][k] for s in seeds])
             for k in CLASSES[:2]))

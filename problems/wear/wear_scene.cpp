@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -296,15 +295,14 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     return phase_a <= kInclusionPhase && phase_b <= kInclusionPhase ? phase_a + phase_b : -1;
   };
   std::vector<int> initial_bonds(result.discs, 0);
-  int bonds_pair[3] = {0, 0, 0};
+  std::array<int, 4>& bonds_pair = result.bonds_per_class;  // the sample pairs first
   for (const PersistentContact& contact : stepper.contact_set().contacts())
     if (contact.bond.bonded_at_start) {
       if (contact.key.a < result.discs) ++initial_bonds[contact.key.a];
       if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
       if (sample_pair(contact.key) >= 0) ++bonds_pair[sample_pair(contact.key)];
     }
-  std::copy(std::begin(bonds_pair), std::end(bonds_pair), result.bonds_per_class.begin());
-  result.bonds_per_class[3] = result.bonds - bonds_pair[0] - bonds_pair[1] - bonds_pair[2];
+  bonds_pair[3] = result.bonds - bonds_pair[0] - bonds_pair[1] - bonds_pair[2];  // upper body
   observer.start(stepper);
   const double h = p.stepping.time_step;
   std::vector<double> adhesion_sum(result.discs), contactor_adhesion;
