@@ -300,7 +300,7 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     if (contact.bond.bonded_at_start) {
       if (contact.key.a < result.discs) ++initial_bonds[contact.key.a];
       if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
-      if (sample_pair(contact.key) >= 0) ++bonds_pair[sample_pair(contact.key)];
+      if (const int pair = sample_pair(contact.key); pair >= 0) ++bonds_pair[pair];
     }
   bonds_pair[3] = result.bonds - bonds_pair[0] - bonds_pair[1] - bonds_pair[2];  // upper body
   observer.start(stepper);
@@ -326,7 +326,7 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
       const ContactKey& key = contact.key;
       if (contact.bond.bonded_at_start) {
         beta += contact.bond.adhesion;
-        if (sample_pair(key) >= 0) beta_pair[sample_pair(key)] += contact.bond.adhesion;
+        if (const int pair = sample_pair(key); pair >= 0) beta_pair[pair] += contact.bond.adhesion;
         if (key.a < result.discs) adhesion_sum[key.a] += contact.bond.adhesion;
         if (key.b < result.discs) adhesion_sum[key.b] += contact.bond.adhesion;
       }
