@@ -347,8 +347,8 @@ class RunRecorder {
         if (files_.output)
           output_ = std::make_unique<RunOutput>(*files_.output, restart_->output_group(),
                                                 restart_->path());
-        std::printf("restarted from %s at step %d (t = %.9g s)\n", restart_->path().c_str(),
-                    stepper.steps(), stepper.time());
+        std::printf("restarted from %s at step %d (t = %.9g %s)\n", restart_->path().c_str(),
+                    stepper.steps(), stepper.time(), description_.time_unit.c_str());
         first_step_ = stepper.steps() + 1;
         restart_.reset();  // closes the checkpoint: the run may write over it
       } else if (files_.output) {
@@ -393,9 +393,10 @@ class RunRecorder {
     last_report_ = now;
     const double elapsed = std::chrono::duration<double>(now - started_).count();
     const double rate = (record.step - first_step_ + 1) / elapsed;
-    std::fprintf(stderr, "  step %d/%d, t = %.6g, %.3g steps/s, %d contacts, about %.0f s left\n",
-                 record.step, steps_, record.time, rate, record.contacts,
-                 (steps_ - record.step) / rate);
+    std::fprintf(stderr,
+                 "  step %d/%d, t = %.6g %s, %.3g steps/s, %d contacts, about %.0f s left\n",
+                 record.step, steps_, record.time, description_.time_unit.c_str(), rate,
+                 record.contacts, (steps_ - record.step) / rate);
   }
 
   // After the scene returned: the file renamed into place.
@@ -588,7 +589,8 @@ int run_run_command() {
 
   const std::string& scene = options.scene;
   RunRecorder recorder(options.files,
-                       {scene, 0.0, 0.0, command_line(), scene == "wear" ? kWearPhaseNames : ""},
+                       {scene, 0.0, 0.0, command_line(), scene == "wear" ? kWearPhaseNames : "",
+                        scene == "wear" ? "us" : "s"},
                        options.stepping_of_scene().steps);
   try {
     run_scene(options, solver, recorder);

@@ -144,6 +144,7 @@ RunOutput::RunOutput(std::string path, const RunDescription& description, const 
     string_attribute(path_, run.get(), "command", description.command);
     if (!description.phase_names.empty())
       string_attribute(path_, run.get(), "phase_names", description.phase_names);
+    string_attribute(path_, run.get(), "time_unit", description.time_unit);
     scalar_attribute(path_, run.get(), "time_step", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                      description.time_step);
     scalar_attribute(path_, run.get(), "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,

@@ -207,8 +207,10 @@ TEST_CASE("a packing run killed with SIGKILL and restarted writes the uninterrup
   const CommandResult restarted = run_cli(options + " -restart " + checkpoint);
   INFO(restarted.output);
   REQUIRE(restarted.status == 0);
-  CHECK_THAT(restarted.output,
-             Contains("restarted from " + checkpoint + " at step " + std::to_string(step)));
+  CHECK_THAT(
+      restarted.output,
+      Contains("restarted from " + checkpoint + " at step " + std::to_string(step) + " (t = ") &&
+          Contains(" s)\n"));  // the packing's time is in seconds
   // /steps (14 columns less 5), three snapshots of 7 datasets each, before 0 and every 20.
   CHECK(check_same_physics(expected, output) >= 9 + 3 * 7);
 }

@@ -198,6 +198,7 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   // contactor_phases is read by its names (tools/wear_run_file.py): the numbers of wear_scene.hpp.
   CHECK(delassus::testing::read_string_attribute(output, "/run", "phase_names") ==
         "matrix,inclusion,upper_body,lower_body");
+  CHECK(delassus::testing::read_string_attribute(output, "/run", "time_unit") == "us");
   const auto phases =
       delassus::testing::read_dataset<int>(output, "/snapshots/000000/contactor_phases");
   for (const int phase : {kMatrixPhase, kInclusionPhase, kUpperPhase, kLowerPhase})
