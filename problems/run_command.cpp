@@ -588,10 +588,11 @@ int run_run_command() {
   if (help_requested()) return 0;
 
   const std::string& scene = options.scene;
-  RunRecorder recorder(options.files,
-                       {scene, 0.0, 0.0, command_line(), scene == "wear" ? kWearPhaseNames : "",
-                        scene == "wear" ? "us" : "s"},
-                       options.stepping_of_scene().steps);
+  const bool wear = scene == "wear";
+  RunRecorder recorder(
+      options.files,
+      {scene, 0.0, 0.0, command_line(), wear ? kWearPhaseNames : "", wear ? kWearTimeUnit : "s"},
+      options.stepping_of_scene().steps);
   try {
     run_scene(options, solver, recorder);
   } catch (const RunInterrupted& interrupted) {

@@ -44,6 +44,8 @@ inline constexpr int kLowerPhase = 3;
 // The phases' names, by number, as the run file's /run attribute phase_names gives them to
 // readers of contactor_phases (tools/, ParaView users).
 inline constexpr const char* kWearPhaseNames = "matrix,inclusion,upper_body,lower_body";
+// The scene works in µm, µs and ng (docs/wear.md, "Units"): the run file's /run time_unit.
+inline constexpr const char* kWearTimeUnit = "us";
 
 struct WearParameters {
   SceneStepping stepping{1500, 1e-4, 0.5};  // h = 1e-4 µs = 1e-10 s, the paper's
