@@ -20,6 +20,7 @@ a check that the run is the paper's kind of wear at all:
     tools/wear_geometry_study.py --seeds 1,2,3 [...]      # an ensemble: each geometry per seed
     tools/wear_geometry_study.py --figure F.png [...]     # also damage(t) per seed (Fig. 8)
     tools/wear_geometry_study.py --times 40,70 [...]      # also the damage and ranking then
+    tools/wear_geometry_study.py --fronts [...]           # also beta_i by final height (the front)
 
 A run breaks its bonds one by one and is chaotic: the default run's damage at 0.15 us moves from
 0.53 to 0.41 when only the sparse LU package changes. One run per geometry cannot rank them, so
@@ -274,7 +275,8 @@ def print_damage_shares(series_by_seed):
 
 @functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
 def end_state(path):
-    """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0, 1 - beta_i at
+    """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0 and at the end
+    (um; y = 0 is the floor, the tops of the lower body's discs), 1 - beta_i at
     the end (eq. 7), and how far each was carried in x, as a fraction of the lower body's sliding
     (0: stayed under the upper body, whose x is fixed; 1: moved with the lower body)."""
     with h5py.File(path) as f:
@@ -289,6 +291,7 @@ def end_state(path):
         carried = (last["contactor_centres"][sample, 0] - first["contactor_centres"][sample, 0])
         return {"inclusion": (phases[sample] == phase["inclusion"]).astype(int),
                 "height": first["contactor_centres"][sample, 1],
+                "final_height": last["contactor_centres"][sample, 1],
                 "lost": 1.0 - last["contactor_adhesion"][sample],
                 "carried": carried / sliding if sliding != 0 else np.full(sample.sum(), np.nan)}
 
@@ -371,6 +374,34 @@ def sheared_layer(paths_by_geometry, bands=10):
             print(f"  {k:>5}  {row[0]:<18}  {row[1]}")
 
 
+def worn_front(paths_by_geometry, part_bonded=(0.1, 0.9)):
+    """Per geometry, by 1 um band of the discs' height at the end (not at t = 0: the worn discs
+    have moved), the mean beta_i (eq. 7) of the sample's discs, matrix and inclusions together,
+    and the fraction of them part-bonded (part_bonded[0] < beta_i < part_bonded[1]): how sharp
+    the worn front is and how high it reaches. Means over the runs given."""
+    print(f"\nworn front: mean beta_i / fraction part-bonded ({part_bonded[0]:g} < beta_i < "
+          f"{part_bonded[1]:g}) of the sample discs by 1 um band of their height at the end "
+          f"(means over {len(next(iter(paths_by_geometry.values())))} run(s) per geometry)")
+    cells = {}
+    for g, paths in paths_by_geometry.items():
+        for path in paths:
+            discs = end_state(path)
+            kept = 1.0 - discs["lost"]
+            for k, value in zip(np.floor(discs["final_height"]).astype(int), kept):
+                cells.setdefault((g, k), []).append(value)
+    geometries = list(paths_by_geometry)
+    low, high = part_bonded
+    print(("  band (um)  " + "".join(f"G{g:<20}" for g in geometries)).rstrip())
+    for k in range(min(k for _, k in cells), max(k for _, k in cells) + 1):
+        row = []
+        for g in geometries:
+            values = np.array(cells.get((g, k), []))
+            part = np.mean((values > low) & (values < high)) if len(values) else 0.0
+            row.append(f"{values.mean():.2f} / {part:.2f} (n {len(values):>3})" if len(values)
+                       else "-")
+        print((f"  {k:>3}-{k + 1:<3}    " + "".join(f"{cell:<21}" for cell in row)).rstrip())
+
+
 def is_option(word):
     """An option's name (-x), not a value (a negative number such as -1 or -.5e3 is a value)."""
     try:
@@ -445,6 +476,9 @@ def main():
     parser.add_argument("--times", default="",
                         help="comma-separated times (us): also print the damage of every run "
                              "and the paired differences at each")
+    parser.add_argument("--fronts", action="store_true",
+                        help="also print the worn front: mean beta_i of the sample discs by 1 um "
+                             "band of their height at the end, per geometry")
     parser.add_argument("extra", nargs="*")
     args = parser.parse_args()
     try:
@@ -478,6 +512,8 @@ def main():
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
     sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
     print_damage_shares(series_by_seed)
+    if args.fronts:
+        worn_front({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
     if times:
         print_damage_at_times(series_by_seed, times)
     if args.figure:
