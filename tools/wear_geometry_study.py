@@ -396,9 +396,11 @@ def worn_front(paths_by_geometry, part_bonded=(0.1, 0.9)):
         row = []
         for g in geometries:
             values = np.array(cells.get((g, k), []))
-            part = np.mean((values > low) & (values < high)) if len(values) else 0.0
-            row.append(f"{values.mean():.2f} / {part:.2f} (n {len(values):>3})" if len(values)
-                       else "-")
+            if len(values) == 0:
+                row.append("-")
+                continue
+            part = np.mean((values > low) & (values < high))
+            row.append(f"{values.mean():.2f} / {part:.2f} (n {len(values):>3})")
         print((f"  {k:>3}-{k + 1:<3}    " + "".join(f"{cell:<21}" for cell in row)).rstrip())
 
 
@@ -510,10 +512,11 @@ def main():
             print("differences paired by deposition over those seeds only:")
             print_geometry_differences(finals, wearing)
         damage_by_height([output_of(args.out, g, seed) for seed in seeds for g in (1, 2, 3)])
-    sheared_layer({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
+    paths_by_geometry = {g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)}
+    sheared_layer(paths_by_geometry)
     print_damage_shares(series_by_seed)
     if args.fronts:
-        worn_front({g: [output_of(args.out, g, seed) for seed in seeds] for g in (1, 2, 3)})
+        worn_front(paths_by_geometry)
     if times:
         print_damage_at_times(series_by_seed, times)
     if args.figure:
