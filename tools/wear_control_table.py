@@ -5,10 +5,15 @@ Each DIR holds the runs of `tools/wear_geometry_study.py --out DIR --seeds S -- 
 (geometry-G-seed-S.h5). Prints, per ensemble, the means over its runs of the final damage and
 the damage per pair of phases, the run-by-run difference matrix-matrix - matrix-inclusion, and
 the final damage against the first ensemble's on the same seed and geometry (a seed gives every
-run the same deposited discs).
+run the same deposited discs). With --times, also the damage against the first ensemble's at
+each of those times; with --figure, damage against time per ensemble, the three geometries'
+means over the seeds (the paper's Figs. 12a-c, one panel per matrix-inclusion stiffness), and a
+last panel of each ensemble's mean over all its runs.
 
     tools/wear_control_table.py --seeds 1,2,3,4 "the paper's laws=wear-study" \\
         "no stiffness contrast=controls/contrast" ...
+    tools/wear_control_table.py --seeds 1,2,4 --times 10,20,40 --figure F.png \\
+        "C 1e3=c1e3" "C 1e5=c1e5" "C 1e7=c1e7"
 """
 
 import argparse
@@ -22,8 +27,8 @@ from wear_geometry_study import output_of, paired_statistics
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
 
 
-def finals(folder, seeds):
-    """{(seed, geometry): {quantity: final value}} of the finished runs in `folder`."""
+def series_of(folder, seeds):
+    """{(seed, geometry): {quantity: time series}} (with "time") of the runs in `folder`."""
     runs = {}
     for seed in seeds:
         for geometry in (1, 2, 3):
@@ -31,20 +36,99 @@ def finals(folder, seeds):
             if not os.path.exists(path):
                 continue
             with h5py.File(path) as f:
-                runs[(seed, geometry)] = {q: float(f["scene"][q][-1]) for q in QUANTITIES}
+                runs[(seed, geometry)] = {q: f["scene"][q][:] for q in QUANTITIES + ("time",)}
     return runs
+
+
+def finals(series):
+    """{(seed, geometry): {quantity: final value}} of `series_of`'s runs."""
+    return {key: {q: float(s[q][-1]) for q in QUANTITIES} for key, s in series.items()}
+
+
+def damage_at(series, when):
+    """{(seed, geometry): damage at time `when` (us)} of the runs that reach it."""
+    return {key: float(np.interp(when, s["time"], s["damage"]))
+            for key, s in series.items() if s["time"][-1] >= when - 1e-9}
+
+
+def print_against_reference(ensembles, damages, heading):
+    """Per ensemble after the first, its damage minus the first's on the same seed and geometry.
+    `damages` maps each ensemble's label to {(seed, geometry): damage}."""
+    reference_label = ensembles[0][0]
+    reference = damages[reference_label]
+    shared_by_label = {label: sorted(set(damages[label]) & set(reference))
+                       for label, _ in ensembles[1:]}
+    if all(len(shared) < 2 for shared in shared_by_label.values()):
+        return
+    print(f"\ndamage against '{reference_label}'{heading}, run by run (same seed and geometry): "
+          "mean ± standard error (positive in how many runs)")
+    for label, shared in shared_by_label.items():
+        if len(shared) < 2:
+            continue
+        change = [damages[label][k] - reference[k] for k in shared]
+        difference, error, positive, verdict = paired_statistics(change)
+        print(f"  {label:34s} {difference:+.3f} ± {error:.3f} ({positive} of {len(shared)} "
+              f"positive; {verdict})")
+
+
+def mean_damage(runs):
+    """Time and mean damage of `runs` ({key: series}) on the shortest run's times."""
+    shortest = min((s["time"] for s in runs.values()), key=lambda t: t[-1])
+    return shortest, np.mean([np.interp(shortest, s["time"], s["damage"])
+                              for s in runs.values()], axis=0)
+
+
+def draw_figure(ensembles, path):
+    """One panel per ensemble: each geometry's mean damage over the seeds against time (faint:
+    the single runs); a last panel: each ensemble's mean over all its runs."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = len(ensembles) + 1
+    figure, axes = plt.subplots(1, panels, figsize=(3.6 * panels, 3.4), sharex=True, sharey=True)
+    for axis, (label, runs) in zip(axes, ensembles):
+        for geometry, name, colour in ((1, "G1 mixed", "C0"), (2, "G2 short", "C1"),
+                                       (3, "G3 long", "C2")):
+            mine = {k: s for k, s in runs.items() if k[1] == geometry}
+            if not mine:
+                continue
+            for s in mine.values():
+                axis.plot(s["time"], s["damage"], color=colour, alpha=0.25, linewidth=0.7)
+            axis.plot(*mean_damage(mine), color=colour, label=f"{name} ({len(mine)} run{'s' * (len(mine) > 1)})")
+        axis.set_title(label, fontsize=9)
+        axis.legend(fontsize=7)
+    for (label, runs), colour in zip(ensembles, ("C3", "C4", "C5", "C6", "C7", "C8")):
+        axes[-1].plot(*mean_damage(runs), color=colour, label=f"{label} ({len(runs)} runs)")
+    axes[-1].set_title("mean over the runs", fontsize=9)
+    axes[-1].legend(fontsize=7)
+    for axis in axes:
+        axis.grid(alpha=0.3)
+        axis.set_xlabel("time (µs)")
+    axes[0].set_ylabel("damage 1 - β")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    print(f"\nwrote {path}")
 
 
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--seeds", required=True, help="comma-separated deposition seeds")
+    parser.add_argument("--times", default="",
+                        help="comma-separated times (us): also the damage against the first "
+                             "ensemble's at each")
+    parser.add_argument("--figure", default="", help="also draw damage against time to this PNG")
     parser.add_argument("ensembles", nargs="+", help="LABEL=DIR; the first is the reference")
     args = parser.parse_args()
-    seeds = [int(s) for s in args.seeds.split(",")]
+    try:
+        seeds = [int(s) for s in args.seeds.split(",")]
+        times = [float(t) for t in args.times.split(",") if t]
+    except ValueError as error:
+        raise SystemExit(f"wear_control_table.py: --seeds '{args.seeds}' or --times "
+                         f"'{args.times}': {error} (comma-separated numbers)")
     ensembles = []
     for item in args.ensembles:
         label, _, folder = item.partition("=")
-        runs = finals(folder, seeds)
+        runs = series_of(folder, seeds)
         if not runs:
             raise SystemExit(f"wear_control_table.py: no runs geometry-G-seed-S.h5 in '{folder}'")
         ensembles.append((label, runs))
@@ -52,7 +136,8 @@ def main():
     print("| ensemble | runs | damage (± sd) | matrix–matrix | matrix–inclusion | "
           "inclusion–inclusion | mm − mi (± se) | mm ≥ mi | third-body discs |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for label, runs in ensembles:
+    for label, series in ensembles:
+        runs = finals(series)
         column = {q: np.array([r[q] for r in runs.values()]) for q in QUANTITIES}
         excess = column["damage_matrix"] - column["damage_interface"]
         difference, error, _, _ = paired_statistics(excess)
@@ -62,17 +147,13 @@ def main():
               f"{difference:+.3f} ± {error:.3f} | {(excess >= 0).sum()} of {len(runs)} | "
               f"{column['third_body'].mean():.1f} |")
 
-    reference_label, reference = ensembles[0]
-    print(f"\ndamage against '{reference_label}', run by run (same seed and geometry): "
-          "mean ± standard error (positive in how many runs)")
-    for label, runs in ensembles[1:]:
-        shared = sorted(set(runs) & set(reference))
-        if len(shared) < 2:
-            continue
-        change = [runs[k]["damage"] - reference[k]["damage"] for k in shared]
-        difference, error, positive, verdict = paired_statistics(change)
-        print(f"  {label:34s} {difference:+.3f} ± {error:.3f} ({positive} of {len(shared)} "
-              f"positive; {verdict})")
+    print_against_reference(ensembles, {label: {k: r["damage"] for k, r in finals(series).items()}
+                                        for label, series in ensembles}, "")
+    for when in times:
+        print_against_reference(ensembles, {label: damage_at(series, when)
+                                            for label, series in ensembles}, f" at {when:g} us")
+    if args.figure:
+        draw_figure(ensembles, args.figure)
 
 
 if __name__ == "__main__":
