@@ -8,7 +8,9 @@ the final damage against the first ensemble's on the same seed and geometry (a s
 run the same deposited discs). With --times, also the damage against the first ensemble's at
 each of those times; with --figure, damage against time per ensemble, the three geometries'
 means over the seeds (the paper's Figs. 12a-c, one panel per matrix-inclusion stiffness), and a
-last panel of each ensemble's mean over all its runs.
+last panel of each ensemble's mean over all its runs. With --at-surface, only the runs (seed and
+geometry) that take the sliding at the friction surface in every ensemble are compared (the
+study's check 0: a run the lower body carries whole tears under the upper body instead).
 
     tools/wear_control_table.py --seeds 1,2,3,4 "the paper's laws=wear-study" \\
         "no stiffness contrast=controls/contrast" ...
@@ -22,7 +24,7 @@ import os
 import h5py
 import numpy as np
 
-from wear_geometry_study import output_of, paired_statistics
+from wear_geometry_study import output_of, paired_statistics, where_sliding_is_taken
 
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
 
@@ -38,6 +40,13 @@ def series_of(folder, seeds):
             with h5py.File(path) as f:
                 runs[(seed, geometry)] = {q: f["scene"][q][:] for q in QUANTITIES + ("time",)}
     return runs
+
+
+def at_the_surface(folder, runs):
+    """The keys (seed, geometry) of `runs` whose sliding is taken at the friction surface."""
+    return {key for key in runs
+            if where_sliding_is_taken(output_of(folder, key[1], key[0]))[1] ==
+            "at the friction surface"}
 
 
 def finals(series):
@@ -117,6 +126,9 @@ def main():
                         help="comma-separated times (us): also the damage against the first "
                              "ensemble's at each")
     parser.add_argument("--figure", default="", help="also draw damage against time to this PNG")
+    parser.add_argument("--at-surface", action="store_true",
+                        help="compare only the runs that wear at the friction surface in every "
+                             "ensemble (check 0 of tools/wear_geometry_study.py)")
     parser.add_argument("ensembles", nargs="+", help="LABEL=DIR; the first is the reference")
     args = parser.parse_args()
     try:
@@ -125,13 +137,24 @@ def main():
     except ValueError as error:
         raise SystemExit(f"wear_control_table.py: --seeds '{args.seeds}' or --times "
                          f"'{args.times}': {error} (comma-separated numbers)")
-    ensembles = []
+    ensembles, kept = [], None
     for item in args.ensembles:
         label, _, folder = item.partition("=")
         runs = series_of(folder, seeds)
         if not runs:
             raise SystemExit(f"wear_control_table.py: no runs geometry-G-seed-S.h5 in '{folder}'")
         ensembles.append((label, runs))
+        if args.at_surface:
+            wearing = at_the_surface(folder, runs)
+            torn = sorted(set(runs) - wearing)
+            if torn:
+                print(f"{label}: not at the friction surface: " +
+                      ", ".join(f"seed {seed} G{geometry}" for seed, geometry in torn))
+            kept = wearing if kept is None else kept & wearing
+    if args.at_surface:
+        print(f"compared: the {len(kept)} runs at the friction surface in every ensemble\n")
+        ensembles = [(label, {k: s for k, s in runs.items() if k in kept})
+                     for label, runs in ensembles]
 
     print("| ensemble | runs | damage (± sd) | matrix–matrix | matrix–inclusion | "
           "inclusion–inclusion | mm − mi (± se) | mm ≥ mi | third-body discs |")
