@@ -103,7 +103,8 @@ def draw_figure(ensembles, path):
                 continue
             for s in mine.values():
                 axis.plot(s["time"], s["damage"], color=colour, alpha=0.25, linewidth=0.7)
-            axis.plot(*mean_damage(mine), color=colour, label=f"{name} ({len(mine)} run{'s' * (len(mine) > 1)})")
+            runs_named = f"{len(mine)} run" + "s" * (len(mine) > 1)
+            axis.plot(*mean_damage(mine), color=colour, label=f"{name} ({runs_named})")
         axis.set_title(label, fontsize=9)
         axis.legend(fontsize=7)
     for (label, runs), colour in zip(ensembles, ("C3", "C4", "C5", "C6", "C7", "C8")):
@@ -152,6 +153,9 @@ def main():
                       ", ".join(f"seed {seed} G{geometry}" for seed, geometry in torn))
             kept = wearing if kept is None else kept & wearing
     if args.at_surface:
+        if not kept:
+            raise SystemExit("wear_control_table.py --at-surface: no run (seed and geometry) "
+                             "wears at the friction surface in every ensemble")
         print(f"compared: the {len(kept)} runs at the friction surface in every ensemble\n")
         ensembles = [(label, {k: s for k, s in runs.items() if k in kept})
                      for label, runs in ensembles]
