@@ -163,8 +163,8 @@ def main():
     print("| ensemble | runs | damage (± sd) | matrix–matrix | matrix–inclusion | "
           "inclusion–inclusion | mm − mi (± se) | mm ≥ mi | third-body discs |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for label, series in ensembles:
-        runs = finals(series)
+    finals_by_label = {label: finals(series) for label, series in ensembles}
+    for label, runs in finals_by_label.items():
         column = {q: np.array([r[q] for r in runs.values()]) for q in QUANTITIES}
         excess = column["damage_matrix"] - column["damage_interface"]
         difference, error, _, _ = paired_statistics(excess)
@@ -174,8 +174,8 @@ def main():
               f"{difference:+.3f} ± {error:.3f} | {(excess >= 0).sum()} of {len(runs)} | "
               f"{column['third_body'].mean():.1f} |")
 
-    print_against_reference(ensembles, {label: {k: r["damage"] for k, r in finals(series).items()}
-                                        for label, series in ensembles}, "")
+    print_against_reference(ensembles, {label: {k: r["damage"] for k, r in runs.items()}
+                                        for label, runs in finals_by_label.items()}, "")
     for when in times:
         print_against_reference(ensembles, {label: damage_at(series, when)
                                             for label, series in ensembles}, f" at {when:g} us")
