@@ -21,10 +21,10 @@ study's check 0: a run the lower body carries whole tears under the upper body i
 import argparse
 import os
 
-import h5py
 import numpy as np
 
 from wear_geometry_study import output_of, paired_statistics, where_sliding_is_taken
+from wear_run_file import damage_at, scene_series
 
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
 
@@ -37,8 +37,7 @@ def series_of(folder, seeds):
             path = output_of(folder, geometry, seed)
             if not os.path.exists(path):
                 continue
-            with h5py.File(path) as f:
-                runs[(seed, geometry)] = {q: f["scene"][q][:] for q in QUANTITIES + ("time",)}
+            runs[(seed, geometry)] = scene_series(path, QUANTITIES + ("time",))
     return runs
 
 
@@ -54,10 +53,9 @@ def finals(series):
     return {key: {q: float(s[q][-1]) for q in QUANTITIES} for key, s in series.items()}
 
 
-def damage_at(series, when):
+def damages_at(series, when):
     """{(seed, geometry): damage at time `when` (us)} of the runs that reach it."""
-    return {key: float(np.interp(when, s["time"], s["damage"]))
-            for key, s in series.items() if s["time"][-1] >= when - 1e-9}
+    return {key: damage_at(s, when) for key, s in series.items() if s["time"][-1] >= when - 1e-9}
 
 
 def print_against_reference(ensembles, damages, heading):
@@ -177,7 +175,7 @@ def main():
     print_against_reference(ensembles, {label: {k: r["damage"] for k, r in runs.items()}
                                         for label, runs in finals_by_label.items()}, "")
     for when in times:
-        print_against_reference(ensembles, {label: damage_at(series, when)
+        print_against_reference(ensembles, {label: damages_at(series, when)
                                             for label, series in ensembles}, f" at {when:g} us")
     if args.figure:
         draw_figure(ensembles, args.figure)

@@ -22,11 +22,11 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 
 from wear_geometry_study import (damage_growth, levels_off, paired_difference, paper_run_command,
                                  where_sliding_is_taken)
+from wear_run_file import scene_series
 
 MODELS = ("homogeneous-1", "homogeneous-2", "heterogeneous")  # the paper's order of damage
 
@@ -37,11 +37,6 @@ def output_of(out, model, seed):
 
 def command_of(delassus, model, out, extra, seed):
     return paper_run_command(delassus, f"fig05-{model}", extra, seed, output_of(out, model, seed))
-
-
-def damage_series(path):
-    with h5py.File(path) as f:
-        return f["scene"]["damage"][:]
 
 
 def main():
@@ -74,7 +69,7 @@ def main():
     for s in seeds:
         for m in MODELS:
             path = output_of(args.out, m, s)
-            damage = damage_series(path)
+            damage = scene_series(path, ("damage",))["damage"]
             first_half, last_quarter = damage_growth(damage)
             levelled.append(levels_off(damage))
             middle, verdict, _ = where_sliding_is_taken(path)

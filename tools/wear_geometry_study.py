@@ -38,7 +38,7 @@ import sys
 import h5py
 import numpy as np
 
-from wear_run_file import run_text, wear_phases
+from wear_run_file import damage_at, run_text, scene_series, wear_phases
 
 # The paired differences reported, as (a, b) for damage(Gb) - damage(Ga): G1 - G2, G3 - G1, G3 - G2.
 GEOMETRY_PAIRS = ((2, 1), (1, 3), (2, 3))
@@ -81,8 +81,7 @@ def levels_off(damage):
 def run(delassus, geometry, out, extra, reuse=False, seed=None):
     path = output_of(out, geometry, seed)
     if reuse:  # the runs were made before (e.g. in parallel, with the same options)
-        with h5py.File(path) as f:
-            return {key: f["scene"][key][:] for key in f["scene"]}
+        return scene_series(path)
     command = command_of(delassus, geometry, out, extra, seed)
     print("$", " ".join(command), flush=True)
     done = subprocess.run(command, capture_output=True, text=True)
@@ -90,8 +89,7 @@ def run(delassus, geometry, out, extra, reuse=False, seed=None):
     print("\n".join(summary), flush=True)
     if done.returncode != 0:
         sys.exit(f"run failed ({done.returncode}): {done.stderr}")
-    with h5py.File(path) as f:
-        return {key: f["scene"][key][:] for key in f["scene"]}
+    return scene_series(path)
 
 
 def check(series):
@@ -219,8 +217,8 @@ def print_damage_at_times(series_by_seed, times):
         if when > shortest + 1e-9:
             print(f"\nat t = {when:g} us: not reached by every run (shortest {shortest:g} us)")
             continue
-        at = {seed: {g: {"damage": float(np.interp(when, series[g]["time"], series[g]["damage"]))}
-                     for g in (1, 2, 3)} for seed, series in series_by_seed.items()}
+        at = {seed: {g: {"damage": damage_at(series[g], when)} for g in (1, 2, 3)}
+              for seed, series in series_by_seed.items()}
         print(f"\nat t = {when:g} us, damage G1 / G2 / G3: " + "; ".join(
             f"seed {seed} " + " / ".join(f"{at[seed][g]['damage']:.3f}" for g in (1, 2, 3))
             for seed in seeds))

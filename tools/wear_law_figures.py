@@ -13,12 +13,13 @@ import subprocess
 import sys
 import tempfile
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from wear_run_file import scene_series  # noqa: E402
 
 STIFFNESS, ENERGY, SPEED, CUTOFF = 1e12, 1.0, 1e-3, 1e-3
 CRITICAL = (ENERGY / STIFFNESS) ** 0.5
@@ -29,8 +30,7 @@ def run(delassus, folder, name, *options):
     path = os.path.join(folder, name + ".h5")
     command = [delassus, "run", "-scene", "bond", "-output", path, *options]
     printed = subprocess.run(command, check=True, capture_output=True, text=True).stdout
-    with h5py.File(path) as f:
-        series = {key: f["scene"][key][:] for key in f["scene"]}
+    series = scene_series(path)
     return series, printed
 
 

@@ -1,10 +1,13 @@
-"""Reading a wear run file (`delassus run -scene wear -output RUN.h5`): its /run text attributes
-and what the numbers of its contactor_phases mean.
+"""Reading a wear run file (`delassus run -scene wear -output RUN.h5`): its /run text attributes,
+what the numbers of its contactor_phases mean, and its /scene time series.
 
 delassus writes the phases as the /run attribute phase_names
 ("matrix,inclusion,upper_body,lower_body", problems/wear/wear_scene.hpp); files written before
 that attribute existed (2026-12-15) used the same numbers, which are then assumed.
 """
+
+import h5py
+import numpy as np
 
 FORMER_PHASE_NAMES = "matrix,inclusion,upper_body,lower_body"
 
@@ -28,3 +31,17 @@ def wear_phases(run_file):
         raise SystemExit(f"{run_file.filename}: /run phase_names '{names}' lacks "
                          f"{', '.join(sorted(missing))}: not a wear run file")
     return phases
+
+
+def scene_series(path, names=None):
+    """{name: array} of the /scene time series of the run file at `path` (all of them, or only
+    `names`)."""
+    with h5py.File(path) as f:
+        scene = f["scene"]
+        return {name: scene[name][:] for name in (scene if names is None else names)}
+
+
+def damage_at(series, when):
+    """The global damage of one run's `scene_series` at time `when` (us), interpolated linearly
+    between the recorded steps."""
+    return float(np.interp(when, series["time"], series["damage"]))
