@@ -128,6 +128,19 @@ OwnedVec make_vector(const std::vector<double>& values, int block_size) {
   return vector;
 }
 
+// The datasets of the /delassus_laws extension, spelt once for the reader, the writer and the
+// probe's list of looked-up names.
+struct LawsDatasets {
+  std::string group = "/delassus_laws";
+  std::string format_version = group + "/format_version";
+  std::string law_names = group + "/law_names";
+  std::string count = group + "/count";
+  std::string kind = group + "/kind";
+  std::string values = group + "/values";
+  std::string law_index = group + "/law_index";
+};
+const LawsDatasets laws_datasets;
+
 // ---------------------------------------------------------------------------------------------
 // Reading
 
@@ -155,12 +168,12 @@ const std::vector<std::string>& looked_up_names() {
                                      "/solution/r",
                                      "/solution/u",
                                      "/guesses/number_of_guesses",
-                                     "/delassus_laws/format_version",
-                                     "/delassus_laws/law_names",
-                                     "/delassus_laws/count",
-                                     "/delassus_laws/kind",
-                                     "/delassus_laws/values",
-                                     "/delassus_laws/law_index"};
+                                     laws_datasets.format_version,
+                                     laws_datasets.law_names,
+                                     laws_datasets.count,
+                                     laws_datasets.kind,
+                                     laws_datasets.values,
+                                     laws_datasets.law_index};
     for (int k = 1; k <= 3; ++k)
       for (const char* part : {"/r", "/u"}) list.push_back("/guesses/" + std::to_string(k) + part);
     return list;
@@ -550,27 +563,27 @@ struct RecordedLaws {
 };
 
 std::optional<RecordedLaws> read_laws(const FclibReader& file, std::int64_t contacts) {
-  if (!file.has("/delassus_laws")) return std::nullopt;
-  const std::int64_t version = file.read_integer("/delassus_laws/format_version");
+  if (!file.has(laws_datasets.group)) return std::nullopt;
+  const std::int64_t version = file.read_integer(laws_datasets.format_version);
   if (version != laws_format_version)
-    file.fail("/delassus_laws/format_version = " + str(version) + " is not allowed; must be " +
+    file.fail(laws_datasets.format_version + " = " + str(version) + " is not allowed; must be " +
               str(laws_format_version));
   std::vector<std::string> names;
-  std::istringstream words(file.read_string("/delassus_laws/law_names"));
+  std::istringstream words(file.read_string(laws_datasets.law_names));
   for (std::string word; words >> word;) names.push_back(word);
-  if (names.empty()) file.fail("/delassus_laws/law_names is missing or empty");
-  const std::int64_t count = file.read_integer("/delassus_laws/count");
+  if (names.empty()) file.fail(laws_datasets.law_names + " is missing or empty");
+  const std::int64_t count = file.read_integer(laws_datasets.count);
   if (count < 1 || count > max_size)
-    file.fail("/delassus_laws/count = " + str(count) + " is not allowed; must be in [1, " +
+    file.fail(laws_datasets.count + " = " + str(count) + " is not allowed; must be in [1, " +
               str(max_size) + "]");
   const std::vector<std::int64_t> kinds = file.read_integers(
-      "/delassus_laws/kind", count, "count = " + str(count) + " (one per law)", true);
+      laws_datasets.kind, count, "count = " + str(count) + " (one per law)", true);
   std::int64_t total = 0;
   for (std::size_t k = 0; k < kinds.size(); ++k) {
-    const std::string at = "/delassus_laws/kind[" + str(static_cast<std::int64_t>(k)) + "] = ";
+    const std::string at = laws_datasets.kind + "[" + str(static_cast<std::int64_t>(k)) + "] = ";
     if (kinds[k] < 0 || kinds[k] >= static_cast<std::int64_t>(names.size()))
-      file.fail(at + str(kinds[k]) + " is not allowed; must index /delassus_laws/law_names (0 to " +
-                str(static_cast<std::int64_t>(names.size()) - 1) + ")");
+      file.fail(at + str(kinds[k]) + " is not allowed; must index " + laws_datasets.law_names +
+                " (0 to " + str(static_cast<std::int64_t>(names.size()) - 1) + ")");
     try {
       total += static_cast<std::int64_t>(recorded_value_count(names[kinds[k]]));
     } catch (const std::invalid_argument& unknown) {
@@ -578,10 +591,10 @@ std::optional<RecordedLaws> read_laws(const FclibReader& file, std::int64_t cont
     }
   }
   const std::vector<double> values =
-      file.read_vector("/delassus_laws/values", total,
-                       str(total) + " (the values of the laws of /delassus_laws/kind)");
+      file.read_vector(laws_datasets.values, total,
+                       str(total) + " (the values of the laws of " + laws_datasets.kind + ")");
   const std::vector<std::int64_t> index =
-      file.read_integers("/delassus_laws/law_index", contacts,
+      file.read_integers(laws_datasets.law_index, contacts,
                          "m / spacedim = " + str(contacts) + " (one per contact)", true);
   RecordedLaws recorded;
   recorded.laws.reserve(kinds.size());
@@ -592,7 +605,7 @@ std::optional<RecordedLaws> read_laws(const FclibReader& file, std::int64_t cont
     try {
       recorded.laws.push_back(law_from_record(name, std::span(values).subspan(offset, length)));
     } catch (const std::invalid_argument& refused) {
-      file.fail("/delassus_laws law " + str(static_cast<std::int64_t>(k)) + " (" + name +
+      file.fail(laws_datasets.group + " law " + str(static_cast<std::int64_t>(k)) + " (" + name +
                 "): " + refused.what());
     }
     offset += length;
@@ -600,7 +613,7 @@ std::optional<RecordedLaws> read_laws(const FclibReader& file, std::int64_t cont
   recorded.law_index.reserve(index.size());
   for (std::size_t alpha = 0; alpha < index.size(); ++alpha) {
     if (index[alpha] < 0 || index[alpha] >= count)
-      file.fail("/delassus_laws/law_index[" + str(static_cast<std::int64_t>(alpha)) + "] = " +
+      file.fail(laws_datasets.law_index + "[" + str(static_cast<std::int64_t>(alpha)) + "] = " +
                 str(index[alpha]) + " is not allowed; must be in [0, " + str(count - 1) + "]");
     recorded.law_index.push_back(static_cast<int>(index[alpha]));
   }
@@ -792,13 +805,13 @@ std::optional<LawsExtension> laws_extension(const ContactProblem& problem,
 }
 
 void write_laws(FclibWriter& file, const LawsExtension& extension) {
-  file.group("/delassus_laws");
-  file.integer("/delassus_laws/format_version", laws_format_version);
-  file.string("/delassus_laws/law_names", extension.names);
-  file.integer("/delassus_laws/count", static_cast<int>(extension.kinds.size()));
-  file.integers("/delassus_laws/kind", extension.kinds);
-  file.reals("/delassus_laws/values", extension.values);
-  file.integers("/delassus_laws/law_index", extension.law_index);
+  file.group(laws_datasets.group);
+  file.integer(laws_datasets.format_version, laws_format_version);
+  file.string(laws_datasets.law_names, extension.names);
+  file.integer(laws_datasets.count, static_cast<int>(extension.kinds.size()));
+  file.integers(laws_datasets.kind, extension.kinds);
+  file.reals(laws_datasets.values, extension.values);
+  file.integers(laws_datasets.law_index, extension.law_index);
 }
 
 void write_local_file(FclibWriter& file, const ContactProblem& problem, const FclibMatrix& w,
