@@ -81,8 +81,7 @@ def print_against_reference(ensembles, damages, heading):
 def mean_damage(runs):
     """Time and mean damage of `runs` ({key: series}) on the shortest run's times."""
     shortest = min((s["time"] for s in runs.values()), key=lambda t: t[-1])
-    return shortest, np.mean([np.interp(shortest, s["time"], s["damage"])
-                              for s in runs.values()], axis=0)
+    return shortest, np.mean([damage_at(s, shortest) for s in runs.values()], axis=0)
 
 
 def draw_figure(ensembles, path):

@@ -1,5 +1,6 @@
 """Reading a wear run file (`delassus run -scene wear -output RUN.h5`): its /run text attributes,
-what the numbers of its contactor_phases mean, and its /scene time series.
+what the numbers of its contactor_phases mean, and its /scene time series (read the same way
+from the run file of any scene).
 
 delassus writes the phases as the /run attribute phase_names
 ("matrix,inclusion,upper_body,lower_body", problems/wear/wear_scene.hpp); files written before
@@ -42,6 +43,6 @@ def scene_series(path, names=None):
 
 
 def damage_at(series, when):
-    """The global damage of one run's `scene_series` at time `when` (us), interpolated linearly
-    between the recorded steps."""
-    return float(np.interp(when, series["time"], series["damage"]))
+    """The global damage of one run's `scene_series` at time `when` (us; a number or an array of
+    times), interpolated linearly between the recorded steps."""
+    return np.interp(when, series["time"], series["damage"])
