@@ -7,6 +7,7 @@
 
 #include "problems/blas_threads.hpp"
 #include "problems/commands.hpp"
+#include "problems/startup_leak_scope.hpp"
 #include "solvers/error.hpp"
 #include "solvers/petsc_argument_check.hpp"
 
@@ -64,7 +65,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   delassus::use_one_blas_thread_unless_asked();
-  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, usage) != 0) return 1;
+  {
+    const delassus::ThirdPartyStartupScope startup;
+    if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, usage) != 0) return 1;
+  }
   // Errors come back to us as codes; we print one line instead of PETSc's traceback.
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   int status = 1;

@@ -3,8 +3,13 @@
 #include <petscsys.h>
 #include <catch2/catch.hpp>
 
+#include "problems/startup_leak_scope.hpp"
+
 int main(int argc, char* argv[]) {
-  if (PetscInitializeNoArguments() != 0) return 1;
+  {
+    const delassus::ThirdPartyStartupScope startup;
+    if (PetscInitializeNoArguments() != 0) return 1;
+  }
   const int failures = Catch::Session().run(argc, argv);
   PetscFinalize();
   return failures;
