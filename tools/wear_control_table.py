@@ -8,7 +8,11 @@ the final damage against the first ensemble's on the same seed and geometry (a s
 run the same deposited discs). With --times, also the damage against the first ensemble's at
 each of those times; with --figure, damage against time per ensemble, the three geometries'
 means over the seeds (the paper's Figs. 12a-c, one panel per matrix-inclusion stiffness), and a
-last panel of each ensemble's mean over all its runs. With --at-surface, only the runs (seed and
+last panel of each ensemble's mean over all its runs. With --friction-window W, the mean friction
+mu (eq. 9) over windows of W us, per ensemble and geometry, and against the first ensemble's run
+by run in each window (the paper's Fig. 13: "when interaction between inclusion particles and
+matrix particles is high, the global friction remains high for longer, except for microstructure
+2"); --friction-figure draws those window means. With --at-surface, only the runs (seed and
 geometry) that take the sliding at the friction surface in every ensemble are compared (the
 study's check 0: a run the lower body carries whole tears under the upper body instead).
 
@@ -16,6 +20,8 @@ study's check 0: a run the lower body carries whole tears under the upper body i
         "no stiffness contrast=controls/contrast" ...
     tools/wear_control_table.py --seeds 1,2,4 --times 10,20,40 --figure F.png \\
         "C 1e3=c1e3" "C 1e5=c1e5" "C 1e7=c1e7"
+    tools/wear_control_table.py --seeds 1,2,4 --at-surface --friction-window 10 \\
+        --friction-figure F.png "C 1e3=c1e3" "C 1e5=c1e5" "C 1e7=c1e7"
 """
 
 import argparse
@@ -27,6 +33,7 @@ from wear_geometry_study import output_of, paired_statistics, where_sliding_is_t
 from wear_run_file import damage_at, scene_series
 
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
+GEOMETRY_NAMES = {1: "G1 mixed", 2: "G2 short", 3: "G3 long"}
 
 
 def series_of(folder, seeds):
@@ -37,7 +44,7 @@ def series_of(folder, seeds):
             path = output_of(folder, geometry, seed)
             if not os.path.exists(path):
                 continue
-            runs[(seed, geometry)] = scene_series(path, QUANTITIES + ("time",))
+            runs[(seed, geometry)] = scene_series(path, QUANTITIES + ("time", "friction"))
     return runs
 
 
@@ -117,6 +124,88 @@ def draw_figure(ensembles, path):
     print(f"\nwrote {path}")
 
 
+def friction_windows(ensembles, width):
+    """The windows [a, b) of `width` us from 0 to the shortest run's end, and per ensemble label
+    {(seed, geometry): mean friction over each window} (NaN steps, where mu is undefined, left
+    out)."""
+    end = min(s["time"][-1] for _, runs in ensembles for s in runs.values())
+    edges = np.arange(0.0, end + 1e-9, width)
+    windows = list(zip(edges[:-1], edges[1:]))
+    means = {}
+    for label, runs in ensembles:
+        means[label] = {}
+        for key, s in runs.items():
+            t, mu = s["time"], s["friction"]
+            means[label][key] = np.array([np.nanmean(mu[(t > a - 1e-9) & (t < b - 1e-9)])
+                                          for a, b in windows])
+    return windows, means
+
+
+def print_friction_windows(ensembles, width):
+    """Mean friction per window, per ensemble and geometry; then against the first ensemble, run
+    by run per window, over all runs and per geometry."""
+    windows, means = friction_windows(ensembles, width)
+    if not windows:
+        raise SystemExit(f"wear_control_table.py --friction-window {width:g}: longer than the "
+                         "shortest run")
+    names = " | ".join(f"{a:g}–{b:g}" for a, b in windows)
+    rule = "|---" * (len(windows) + 2) + "|"
+    groups = [(name, lambda k, g=g: k[1] == g) for g, name in GEOMETRY_NAMES.items()]
+    groups.append(("all", lambda k: True))
+    print(f"\nmean friction μ (eq. 9) over windows of {width:g} us, mean over the runs")
+    print(f"| ensemble | runs | {names} |")
+    print(rule)
+    for label, _ in ensembles:
+        for name, member in groups:
+            keys = [k for k in means[label] if member(k)]
+            if keys:
+                row = np.mean([means[label][k] for k in keys], axis=0)
+                print(f"| {label} | {name} ({len(keys)}) | " +
+                      " | ".join(f"{x:.3f}" for x in row) + " |")
+    reference_label = ensembles[0][0]
+    reference = means[reference_label]
+    print(f"\nmean friction against '{reference_label}' per window, run by run (same seed and "
+          "geometry): mean ± standard error (positive in how many runs)")
+    print(f"| ensemble | runs | {names} |")
+    print(rule)
+    for label, _ in ensembles[1:]:
+        for name, member in groups:
+            keys = sorted(k for k in set(means[label]) & set(reference) if member(k))
+            if len(keys) < 2:
+                continue
+            change = np.array([means[label][k] - reference[k] for k in keys])
+            cells = []
+            for column in change.T:
+                difference, error, positive, _ = paired_statistics(column)
+                cells.append(f"{difference:+.3f} ± {error:.3f} ({positive})")
+            print(f"| {label} | {name} ({len(keys)}) | " + " | ".join(cells) + " |")
+    return windows, means
+
+
+def draw_friction_figure(ensembles, windows, means, path):
+    """One panel per geometry and one for all runs: each ensemble's mean friction per window."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    centres = [0.5 * (a + b) for a, b in windows]
+    panels = list(GEOMETRY_NAMES.items()) + [(None, "all runs")]
+    figure, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 3.2), sharey=True)
+    for axis, (geometry, title) in zip(axes, panels):
+        for (label, _), colour in zip(ensembles, ("C3", "C4", "C5", "C6", "C7", "C8")):
+            keys = [k for k in means[label] if geometry is None or k[1] == geometry]
+            if keys:
+                axis.plot(centres, np.mean([means[label][k] for k in keys], axis=0), "o-",
+                          color=colour, markersize=3, label=f"{label} ({len(keys)})")
+        axis.set_title(title, fontsize=9)
+        axis.set_xlabel("time (µs)")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7)
+    axes[0].set_ylabel(f"mean μ over {windows[0][1] - windows[0][0]:g} µs")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    print(f"\nwrote {path}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--seeds", required=True, help="comma-separated deposition seeds")
@@ -127,6 +216,11 @@ def main():
     parser.add_argument("--at-surface", action="store_true",
                         help="compare only the runs that wear at the friction surface in every "
                              "ensemble (check 0 of tools/wear_geometry_study.py)")
+    parser.add_argument("--friction-window", type=float, default=0.0,
+                        help="also the mean friction over windows of this many us, and against "
+                             "the first ensemble's per window")
+    parser.add_argument("--friction-figure", default="",
+                        help="with --friction-window, draw the window means to this PNG")
     parser.add_argument("ensembles", nargs="+", help="LABEL=DIR; the first is the reference")
     args = parser.parse_args()
     try:
@@ -135,6 +229,9 @@ def main():
     except ValueError as error:
         raise SystemExit(f"wear_control_table.py: --seeds '{args.seeds}' or --times "
                          f"'{args.times}': {error} (comma-separated numbers)")
+    if args.friction_window < 0 or (args.friction_figure and not args.friction_window):
+        raise SystemExit(f"wear_control_table.py: --friction-window '{args.friction_window:g}' "
+                         "must be positive, and --friction-figure needs it")
     ensembles, kept = [], None
     for item in args.ensembles:
         label, _, folder = item.partition("=")
@@ -178,6 +275,10 @@ def main():
                                             for label, series in ensembles}, f" at {when:g} us")
     if args.figure:
         draw_figure(ensembles, args.figure)
+    if args.friction_window:
+        windows, means = print_friction_windows(ensembles, args.friction_window)
+        if args.friction_figure:
+            draw_friction_figure(ensembles, windows, means, args.friction_figure)
 
 
 if __name__ == "__main__":
