@@ -128,8 +128,22 @@ OwnedVec make_vector(const std::vector<double>& values, int block_size) {
   return vector;
 }
 
-// The datasets of the /delassus_laws extension, spelt once for the reader, the writer and the
-// probe's list of looked-up names.
+// The datasets of fclib's /fclib_local group and of the /delassus_laws extension, each spelt
+// once for the reader, the writer and the probe's list of looked-up names.
+struct LocalDatasets {
+  std::string group = "/fclib_local";
+  std::string spacedim = group + "/spacedim";
+  std::string w = group + "/W";
+  std::string m = w + "/m", n = w + "/n", nz = w + "/nz", nzmax = w + "/nzmax";
+  std::string p = w + "/p", i = w + "/i", x = w + "/x";
+  std::string vectors = group + "/vectors";
+  std::string q = vectors + "/q", mu = vectors + "/mu";
+  std::string info = group + "/info";
+  std::string title = info + "/title", description = info + "/description",
+              math_info = info + "/math_info";
+};
+const LocalDatasets local_datasets;
+
 struct LawsDatasets {
   std::string group = "/delassus_laws";
   std::string format_version = group + "/format_version";
@@ -151,19 +165,20 @@ const LawsDatasets laws_datasets;
 // (solvers/hdf5_probe.hpp): the fixed ones and the first guesses.
 const std::vector<std::string>& looked_up_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> list = {"/fclib_local/spacedim",
-                                     "/fclib_local/W/m",
-                                     "/fclib_local/W/n",
-                                     "/fclib_local/W/nz",
-                                     "/fclib_local/W/nzmax",
-                                     "/fclib_local/W/p",
-                                     "/fclib_local/W/i",
-                                     "/fclib_local/W/x",
-                                     "/fclib_local/vectors/q",
-                                     "/fclib_local/vectors/mu",
-                                     "/fclib_local/info/title",
-                                     "/fclib_local/info/description",
-                                     "/fclib_local/info/math_info",
+    const LocalDatasets& local = local_datasets;
+    std::vector<std::string> list = {local.spacedim,
+                                     local.m,
+                                     local.n,
+                                     local.nz,
+                                     local.nzmax,
+                                     local.p,
+                                     local.i,
+                                     local.x,
+                                     local.q,
+                                     local.mu,
+                                     local.title,
+                                     local.description,
+                                     local.math_info,
                                      "/fclib_global",
                                      "/solution/r",
                                      "/solution/u",
@@ -206,12 +221,13 @@ class FclibReader {
     if (!file_)
       throw Error("cannot open problem file '" + path +
                   "': HDF5 cannot open it (is another program writing it?)");
-    if (!has("/fclib_local")) {
+    if (!has(local_datasets.group)) {
       if (has("/fclib_global"))
         throw Error("problem file '" + path +
                     "' holds a global problem (/fclib_global); global problems are not "
                     "supported yet");
-      throw Error("problem file '" + path + "' is not an fclib file (no /fclib_local group)");
+      throw Error("problem file '" + path + "' is not an fclib file (no " + local_datasets.group +
+                  " group)");
     }
   }
 
@@ -421,9 +437,6 @@ class FclibReader {
   Hdf5Handle file_;
 };
 
-constexpr const char* spacedim_name = "/fclib_local/spacedim";
-constexpr const char* q_name = "/fclib_local/vectors/q";
-constexpr const char* mu_name = "/fclib_local/vectors/mu";
 constexpr int laws_format_version = 1;
 
 struct LocalSizes {
@@ -432,22 +445,22 @@ struct LocalSizes {
 };
 
 LocalSizes read_local_sizes(const FclibReader& file) {
+  const LocalDatasets& local = local_datasets;
   LocalSizes sizes;
-  const std::int64_t spacedim = file.read_integer(spacedim_name);
+  const std::int64_t spacedim = file.read_integer(local.spacedim);
   if (spacedim != 2 && spacedim != 3)
-    file.fail(std::string(spacedim_name) + " = " + str(spacedim) +
-              " is not allowed; must be 2 or 3");
+    file.fail(local.spacedim + " = " + str(spacedim) + " is not allowed; must be 2 or 3");
   sizes.spacedim = static_cast<int>(spacedim);
-  sizes.m = file.read_integer("/fclib_local/W/m");
+  sizes.m = file.read_integer(local.m);
   if (sizes.m < 0 || sizes.m > max_size)
-    file.fail("/fclib_local/W/m = " + str(sizes.m) + " is not allowed; must be in [0, " +
-              str(max_size) + "]");
-  const std::int64_t n = file.read_integer("/fclib_local/W/n");
+    file.fail(local.m + " = " + str(sizes.m) + " is not allowed; must be in [0, " + str(max_size) +
+              "]");
+  const std::int64_t n = file.read_integer(local.n);
   if (n != sizes.m)
-    file.fail("/fclib_local/W/n = " + str(n) + " but /fclib_local/W/m = " + str(sizes.m) +
+    file.fail(local.n + " = " + str(n) + " but " + local.m + " = " + str(sizes.m) +
               "; W must be square");
   if (sizes.m % sizes.spacedim != 0)
-    file.fail("/fclib_local/W/m = " + str(sizes.m) +
+    file.fail(local.m + " = " + str(sizes.m) +
               " is not a multiple of spacedim = " + str(sizes.spacedim));
   return sizes;
 }
@@ -468,23 +481,23 @@ std::vector<PetscInt> checked_indices(const FclibReader& file, const std::string
 
 // W in any of fclib's three storages, as compressed rows; every index and value checked.
 CompressedRows read_delassus(const FclibReader& file, const LocalSizes& sizes) {
-  const std::string p_name = "/fclib_local/W/p", i_name = "/fclib_local/W/i",
-                    x_name = "/fclib_local/W/x";
+  const LocalDatasets& local = local_datasets;
+  const std::string &p_name = local.p, &i_name = local.i, &x_name = local.x;
   const std::int64_t m = sizes.m;
-  const std::int64_t nz = file.read_integer("/fclib_local/W/nz");
-  const std::int64_t nzmax = file.read_integer("/fclib_local/W/nzmax");
+  const std::int64_t nz = file.read_integer(local.nz);
+  const std::int64_t nzmax = file.read_integer(local.nzmax);
   if (nz < -2 || nz > max_size)
-    file.fail("/fclib_local/W/nz = " + str(nz) +
+    file.fail(local.nz + " = " + str(nz) +
               " is not allowed; must be -2 (CSR), -1 (CSC) or a triplet entry count >= 0");
   if (nzmax < 0 || nzmax > max_size)
-    file.fail("/fclib_local/W/nzmax = " + str(nzmax) + " is not allowed; must be in [0, " +
+    file.fail(local.nzmax + " = " + str(nzmax) + " is not allowed; must be in [0, " +
               str(max_size) + "]");
 
   std::vector<PetscInt> rows, columns;
   std::vector<double> values;
   if (nz >= 0) {  // triplet: i = rows, p = columns
     if (nz > nzmax)
-      file.fail("/fclib_local/W/nz = " + str(nz) + " exceeds /fclib_local/W/nzmax = " + str(nzmax));
+      file.fail(local.nz + " = " + str(nz) + " exceeds " + local.nzmax + " = " + str(nzmax));
     const std::string requirement = "nz = " + str(nz) + " (triplet entries)";
     rows = checked_indices(file, i_name, file.read_integers(i_name, nz, requirement, false), m,
                            "row indices (triplet i)");
@@ -508,7 +521,7 @@ CompressedRows read_delassus(const FclibReader& file, const LocalSizes& sizes) {
                   "] = " + str(p[k - 1]) + "; " + pointers + " must not decrease");
     const std::int64_t stored = p[m];
     if (stored > nzmax)
-      file.fail(p_name + "[" + str(m) + "] = " + str(stored) + " exceeds /fclib_local/W/nzmax = " +
+      file.fail(p_name + "[" + str(m) + "] = " + str(stored) + " exceeds " + local.nzmax + " = " +
                 str(nzmax) + "; the " + pointers + " must end within the stored entries");
     const std::string requirement =
         "p[" + str(m) + "] = " + str(stored) + " (the entries the " + pointers + " cover)";
@@ -818,25 +831,25 @@ void write_local_file(FclibWriter& file, const ContactProblem& problem, const Fc
                       const LawsExtension* laws, const FclibSolution* solution) {
   const int m = static_cast<int>(problem.size());
   const int stored = static_cast<int>(w.x.size());
-  file.group("/fclib_local");
-  file.integer("/fclib_local/spacedim", problem.dimension());
-  file.group("/fclib_local/W");
-  file.integer("/fclib_local/W/m", m);
-  file.integer("/fclib_local/W/n", m);
-  file.integer("/fclib_local/W/nz", w.nz);
-  file.integer("/fclib_local/W/nzmax", stored);
-  file.integers("/fclib_local/W/p", w.p);
-  file.integers("/fclib_local/W/i", w.i);
-  file.reals("/fclib_local/W/x", w.x);
-  file.group("/fclib_local/vectors");
-  file.reals(q_name, vector_values(problem.free_velocity()));
-  file.reals(mu_name, problem.friction());
+  const LocalDatasets& local = local_datasets;
+  file.group(local.group);
+  file.integer(local.spacedim, problem.dimension());
+  file.group(local.w);
+  file.integer(local.m, m);
+  file.integer(local.n, m);
+  file.integer(local.nz, w.nz);
+  file.integer(local.nzmax, stored);
+  file.integers(local.p, w.p);
+  file.integers(local.i, w.i);
+  file.reals(local.x, w.x);
+  file.group(local.vectors);
+  file.reals(local.q, vector_values(problem.free_velocity()));
+  file.reals(local.mu, problem.friction());
   if (!problem.title.empty() || !problem.description.empty() || !problem.math_info.empty()) {
-    file.group("/fclib_local/info");
-    if (!problem.title.empty()) file.string("/fclib_local/info/title", problem.title);
-    if (!problem.description.empty())
-      file.string("/fclib_local/info/description", problem.description);
-    if (!problem.math_info.empty()) file.string("/fclib_local/info/math_info", problem.math_info);
+    file.group(local.info);
+    if (!problem.title.empty()) file.string(local.title, problem.title);
+    if (!problem.description.empty()) file.string(local.description, problem.description);
+    if (!problem.math_info.empty()) file.string(local.math_info, problem.math_info);
   }
   if (laws != nullptr) write_laws(file, *laws);
   if (solution != nullptr) {
@@ -854,21 +867,23 @@ ContactProblem read_fclib_problem(const std::string& path) {
   const LocalSizes sizes = read_local_sizes(file);
   const std::int64_t contacts = sizes.m / sizes.spacedim;
   // The vectors first: their lengths are the cheapest check that the file holds what it says.
-  std::vector<double> q = file.read_vector(q_name, sizes.m, "m = " + str(sizes.m) + " (rows of W)");
-  std::vector<double> mu =
-      file.read_vector(mu_name, contacts, "m / spacedim = " + str(contacts) + " (one per contact)");
+  const LocalDatasets& local = local_datasets;
+  std::vector<double> q =
+      file.read_vector(local.q, sizes.m, "m = " + str(sizes.m) + " (rows of W)");
+  std::vector<double> mu = file.read_vector(
+      local.mu, contacts, "m / spacedim = " + str(contacts) + " (one per contact)");
   for (std::size_t alpha = 0; alpha < mu.size(); ++alpha)
     if (mu[alpha] < 0.0)
-      file.fail(std::string(mu_name) + "[" + str(static_cast<std::int64_t>(alpha)) + "] = " +
+      file.fail(local.mu + "[" + str(static_cast<std::int64_t>(alpha)) + "] = " +
                 format_real(mu[alpha]) + " is not allowed; friction coefficients must be >= 0");
   const CompressedRows w = read_delassus(file, sizes);
   const bool has_guess = guess_count(file) > 0;
   std::vector<double> guess;
   if (has_guess)
     guess = file.read_vector(guess_group(1) + "/r", sizes.m, unknowns_requirement(sizes.m));
-  std::string title = file.read_string("/fclib_local/info/title");
-  std::string description = file.read_string("/fclib_local/info/description");
-  std::string math_info = file.read_string("/fclib_local/info/math_info");
+  std::string title = file.read_string(local.title);
+  std::string description = file.read_string(local.description);
+  std::string math_info = file.read_string(local.math_info);
   std::optional<RecordedLaws> laws = read_laws(file, contacts);
 
   try {
