@@ -15,8 +15,9 @@ asan_dir=${DELASSUS_ASAN_BUILD_DIR:-build-asan}
 fuzz_dir=${DELASSUS_FUZZ_BUILD_DIR:-build-fuzz}
 
 # Sanitizer settings for stages 2 and 3: stop at the first report; LeakSanitizer skips only the
-# third-party frames of tools/lsan.supp (Open MPI's start-up); PETSc's own signal handler is
-# off so that a crash reaches AddressSanitizer with its stack.
+# third-party frames of tools/lsan.supp (Open MPI's finalize; what PetscInitialize allocates is
+# not tracked at all, problems/startup_leak_scope.hpp); PETSc's own signal handler is off so
+# that a crash reaches AddressSanitizer with its stack.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-fast_unwind_on_malloc=0:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tools/lsan.supp:print_suppressions=0}
