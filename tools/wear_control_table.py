@@ -125,9 +125,9 @@ def draw_figure(ensembles, path):
 
 
 def friction_windows(ensembles, width):
-    """The windows [a, b) of `width` us from 0 to the shortest run's end, and per ensemble label
-    {(seed, geometry): mean friction over each window} (NaN steps, where mu is undefined, left
-    out)."""
+    """The windows (a, b] of `width` us from 0 to the shortest run's end, and per ensemble label
+    {(seed, geometry): mean friction over each window} (a step's value stands for the step that
+    ends at its time; NaN steps, where mu is undefined, left out)."""
     end = min(s["time"][-1] for _, runs in ensembles for s in runs.values())
     edges = np.arange(0.0, end + 1e-9, width)
     windows = list(zip(edges[:-1], edges[1:]))
@@ -136,7 +136,7 @@ def friction_windows(ensembles, width):
         means[label] = {}
         for key, s in runs.items():
             t, mu = s["time"], s["friction"]
-            means[label][key] = np.array([np.nanmean(mu[(t > a - 1e-9) & (t < b - 1e-9)])
+            means[label][key] = np.array([np.nanmean(mu[(t > a + 1e-9) & (t < b + 1e-9)])
                                           for a, b in windows])
     return windows, means
 
