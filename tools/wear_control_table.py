@@ -29,11 +29,12 @@ import os
 
 import numpy as np
 
-from wear_geometry_study import output_of, paired_statistics, where_sliding_is_taken
+from wear_geometry_study import (GEOMETRY_NAMES, output_of, paired_statistics,
+                                 where_sliding_is_taken)
 from wear_run_file import damage_at, scene_series
 
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
-GEOMETRY_NAMES = {1: "G1 mixed", 2: "G2 short", 3: "G3 long"}
+ENSEMBLE_COLOURS = ("C3", "C4", "C5", "C6", "C7", "C8")  # one per ensemble, in both figures
 
 
 def series_of(folder, seeds):
@@ -100,8 +101,7 @@ def draw_figure(ensembles, path):
     panels = len(ensembles) + 1
     figure, axes = plt.subplots(1, panels, figsize=(3.6 * panels, 3.4), sharex=True, sharey=True)
     for axis, (label, runs) in zip(axes, ensembles):
-        for geometry, name, colour in ((1, "G1 mixed", "C0"), (2, "G2 short", "C1"),
-                                       (3, "G3 long", "C2")):
+        for (geometry, name), colour in zip(GEOMETRY_NAMES.items(), ("C0", "C1", "C2")):
             mine = {k: s for k, s in runs.items() if k[1] == geometry}
             if not mine:
                 continue
@@ -111,7 +111,7 @@ def draw_figure(ensembles, path):
             axis.plot(*mean_damage(mine), color=colour, label=f"{name} ({runs_named})")
         axis.set_title(label, fontsize=9)
         axis.legend(fontsize=7)
-    for (label, runs), colour in zip(ensembles, ("C3", "C4", "C5", "C6", "C7", "C8")):
+    for (label, runs), colour in zip(ensembles, ENSEMBLE_COLOURS):
         axes[-1].plot(*mean_damage(runs), color=colour, label=f"{label} ({len(runs)} runs)")
     axes[-1].set_title("mean over the runs", fontsize=9)
     axes[-1].legend(fontsize=7)
@@ -191,7 +191,7 @@ def draw_friction_figure(ensembles, windows, means, path):
     panels = list(GEOMETRY_NAMES.items()) + [(None, "all runs")]
     figure, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 3.2), sharey=True)
     for axis, (geometry, title) in zip(axes, panels):
-        for (label, _), colour in zip(ensembles, ("C3", "C4", "C5", "C6", "C7", "C8")):
+        for (label, _), colour in zip(ensembles, ENSEMBLE_COLOURS):
             keys = [k for k in means[label] if geometry is None or k[1] == geometry]
             if keys:
                 axis.plot(centres, np.mean([means[label][k] for k in keys], axis=0), "o-",

@@ -42,6 +42,7 @@ from wear_run_file import damage_at, run_text, scene_series, wear_phases
 
 # The paired differences reported, as (a, b) for damage(Gb) - damage(Ga): G1 - G2, G3 - G1, G3 - G2.
 GEOMETRY_PAIRS = ((2, 1), (1, 3), (2, 3))
+GEOMETRY_NAMES = {1: "G1 mixed", 2: "G2 short", 3: "G3 long"}  # legends and table rows
 
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
@@ -442,7 +443,7 @@ def draw_damage_figure(series_by_seed, path, note):
     figure, axes = plt.subplots(rows, columns, figsize=(5.5 * columns, 3.6 * rows), squeeze=False,
                                 sharex=True, sharey=True)
     for axis, seed in zip(axes.flat, seeds):
-        for g, label in ((1, "G1 mixed"), (2, "G2 short"), (3, "G3 long")):
+        for g, label in GEOMETRY_NAMES.items():
             s = series_by_seed[seed][g]
             axis.plot(s["time"], s["damage"], label=label)
         axis.set_title("one deposition" if seed is None else f"seed {seed}", fontsize=9)
