@@ -451,9 +451,10 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
     if (options_.interactions) problem.set_laws(laws_, law_index_);
     problem.title = "Moreau-Jean step " + std::to_string(record.step);
     problem.description = "2D contact problem of step " + std::to_string(record.step) +
-                          " (t = " + number(time_) + " s to " + number(time_ + h) +
-                          " s, h = " + number(h) + " s, theta = " + number(theta) + ", " +
-                          std::to_string(contacts.size()) + " contacts), SI units";
+                          " (t = " + number(time_) + " " + options_.time_unit + " to " +
+                          number(time_ + h) + " " + options_.time_unit + ", h = " + number(h) +
+                          " " + options_.time_unit + ", theta = " + number(theta) + ", " +
+                          std::to_string(contacts.size()) + " contacts), " + options_.unit_system;
     PetscScalar* guess = nullptr;
     DELASSUS_PETSC(VecGetArray(impulse_, &guess));
     for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
@@ -472,12 +473,12 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
     if (!summary.usable()) {
       std::string where;
       if (failure_handler_) where = failure_handler_(problem, record.step);
-      throw Error("step " + std::to_string(record.step) + " (t = " + number(time_ + h) + " s, " +
-                  std::to_string(record.contacts) + " contacts): the contact solve did not " +
-                  "converge: reason " + record.reason + ", error " + number(summary.error) +
-                  " > tolerance " + number(summary.tolerance) + " after " +
-                  std::to_string(summary.iterations) + " iterations (" + summary.strategy + ")" +
-                  (where.empty() ? "" : "; " + where));
+      throw Error("step " + std::to_string(record.step) + " (t = " + number(time_ + h) + " " +
+                  options_.time_unit + ", " + std::to_string(record.contacts) +
+                  " contacts): the contact solve did not " + "converge: reason " + record.reason +
+                  ", error " + number(summary.error) + " > tolerance " + number(summary.tolerance) +
+                  " after " + std::to_string(summary.iterations) + " iterations (" +
+                  summary.strategy + ")" + (where.empty() ? "" : "; " + where));
     }
   }
   if (!contacts.empty() && options_.interactions) update_bonds(record);

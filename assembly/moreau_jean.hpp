@@ -70,6 +70,10 @@ struct MoreauJeanOptions {
   // Laws per pair of phases (bonds, cohesion, μ). Null: Signorini–Coulomb everywhere with
   // `friction` and `wall_friction`.
   std::shared_ptr<const InteractionTable> interactions;
+  // The units of the scene's numbers, for the stepper's messages and the description of its
+  // problems (the stepper itself is unit-free): the time unit, and the system as a phrase.
+  std::string time_unit = "s";
+  std::string unit_system = "SI units";
 };
 
 // What one step did and where its time went.

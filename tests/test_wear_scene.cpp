@@ -4,9 +4,11 @@
 
 #include "cli_runner.hpp"
 #include "hdf5_dataset.hpp"
+#include "laws/cohesive_zone_law.hpp"
 #include "problem_builders.hpp"
 #include "problems/wear/wear_scene.hpp"
 #include "scratch_directory.hpp"
+#include "solvers/fclib_file.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -183,6 +185,36 @@ TEST_CASE("the paper's options files are accepted, in either reading of Table 1'
   CHECK(files == 16);
 }
 
+// The two local friction coefficients reach their contacts: a dumped step's problem (the one
+// the run solved, test_run_files.cpp) has μ_b on every bond's law and μ on every other contact,
+// and both kinds occur (the bed is bonded; its contacts with the lower body are not).
+TEST_CASE("the unbonded contacts' mu is -wear_friction, the bonds' -wear_bond_friction",
+          "[wear][cli]") {
+  const auto directory = delassus::testing::scratch_directory("wear_friction");
+  const std::string prefix = (directory / "wear").string();
+  const auto run = delassus::testing::run_cli(
+      "run -scene wear -wear_length 10 -wear_height 5 -steps 3 -wear_settle_steps 30 "
+      "-wear_figures 0 -wear_friction 0.3 -wear_bond_friction 0.1 -cs_dump_steps 3 "
+      "-cs_dump_prefix " +
+      prefix + " -output " + (directory / "wear.h5").string());
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  const ContactProblem problem = read_fclib_problem(prefix + "-3.hdf5");
+  // Its description in the scene's units (step 3 ends at 3 h = 3e-4 µs).
+  CHECK_THAT(problem.description,
+             Catch::Contains("to 0.0003 us") && Catch::Contains("units um, us, ng"));
+  int bonds = 0, unbonded = 0;
+  for (PetscInt alpha = 0; alpha < problem.contacts(); ++alpha) {
+    const bool bond = dynamic_cast<const CohesiveZoneLaw2D*>(&problem.law(alpha)) != nullptr;
+    CHECK(problem.friction()[alpha] == (bond ? 0.1 : 0.3));
+    ++(bond ? bonds : unbonded);
+  }
+  std::printf("10 x 5 um, step 3: %d bonded contacts (mu 0.1), %d unbonded (mu 0.3)\n", bonds,
+              unbonded);
+  CHECK(bonds > 100);
+  CHECK(unbonded > 0);
+}
+
 TEST_CASE("delassus run -scene wear writes its series and refuses bad options by name",
           "[wear][cli]") {
   const auto directory = delassus::testing::scratch_directory("wear_scene");
@@ -206,6 +238,12 @@ TEST_CASE("delassus run -scene wear writes its series and refuses bad options by
   const auto bad = delassus::testing::run_cli("run -scene wear -wear_geometry 7");
   CHECK(bad.status == 1);
   CHECK_THAT(bad.output, Catch::Contains("option -wear_geometry: value 7 is not allowed"));
+  for (const std::string option : {"-wear_friction", "-wear_bond_friction"}) {
+    const auto negative = delassus::testing::run_cli("run -scene wear " + option + " -0.5");
+    CHECK(negative.status == 1);
+    CHECK_THAT(negative.output,
+               Catch::Contains("option " + option + ": value -0.5 is not allowed; must be >= 0"));
+  }
   // 20 µm across, R̄ = 0.375 µm: three discs of radius 3.75 µm need 22.5 µm.
   for (const std::string body : {"lower", "upper"}) {
     const std::string option = "-wear_" + body + "_radius_ratio";

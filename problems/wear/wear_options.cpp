@@ -39,6 +39,10 @@ PetscErrorCode wear_options(PetscOptionItems* PetscOptionsObject, WearParameters
       {"-wear_upper_radius_ratio", "wear: radius of the upper body's discs over the mean radius",
        &wear->upper_radius_ratio},
       {"-wear_cohesion_distance", "wear: attraction distance d_w, um", &wear->cohesion_distance},
+      {"-wear_friction", "wear: friction coefficient mu of unbonded contacts (paper: 0)",
+       &wear->friction},
+      {"-wear_bond_friction", "wear: friction coefficient mu of the bonds' Coulomb part (paper: 0)",
+       &wear->bond_friction},
       {"-wear_bonding_distance", "wear: pairs closer than this are bonded at t = 0, um",
        &wear->bonding_distance},
   };

@@ -53,6 +53,9 @@ void check(const WearParameters& p) {
                    "positive and at most L / (6 R) (three discs across the period)");
   scene::require(non_negative(p.cohesion_distance), "-wear_cohesion_distance", p.cohesion_distance,
                  ">= 0 (µm)");
+  scene::require(non_negative(p.friction), "-wear_friction", p.friction, ">= 0 and finite");
+  scene::require(non_negative(p.bond_friction), "-wear_bond_friction", p.bond_friction,
+                 ">= 0 and finite");
   scene::require(non_negative(p.bonding_distance), "-wear_bonding_distance", p.bonding_distance,
                  ">= 0 (µm)");
   scene::require(p.seed >= 0, "-wear_seed", p.seed, ">= 0");
@@ -132,6 +135,7 @@ CohesiveZoneParameters bond_with(double stiffness, const WearParameters& p) {
   bond.normal_stiffness = bond.tangential_stiffness = stiffness;
   bond.decohesion_energy = p.energy;
   bond.breaking_adhesion = p.cutoff;
+  bond.friction = p.bond_friction;
   return bond;
 }
 
@@ -224,22 +228,23 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   state.imposed[upper] = DiscVector(0.0, -p.pressure * period * p.depth, 0.0);
 
   auto table = std::make_shared<InteractionTable>(4, p.depth);
-  const std::optional<CohesiveContactParameters> debris =
-      p.cohesion > 0.0
-          ? std::optional(CohesiveContactParameters{p.cohesion, p.cohesion_distance, 0.0})
-          : std::nullopt;
+  // μ of the unbonded contacts (-wear_friction) for every pair, Signorini–Coulomb's and the
+  // cohesion's; the bonds' Coulomb part has its own (-wear_bond_friction, bond_with).
+  const auto cohesion_of = [&](double force) {
+    return force > 0.0
+               ? std::optional(CohesiveContactParameters{force, p.cohesion_distance, p.friction})
+               : std::nullopt;
+  };
+  const auto bonded = [&](double stiffness) {
+    return PairInteraction{p.friction, bond_with(stiffness, p), cohesion_of(p.cohesion)};
+  };
   try {
-    table->set(kMatrixPhase, kMatrixPhase, {0.0, bond_with(p.matrix_stiffness, p), debris});
-    table->set(kMatrixPhase, kInclusionPhase, {0.0, bond_with(p.interface_stiffness, p), debris});
-    table->set(kInclusionPhase, kInclusionPhase,
-               {0.0, bond_with(p.inclusion_stiffness, p), debris});
+    table->set(kMatrixPhase, kMatrixPhase, bonded(p.matrix_stiffness));
+    table->set(kMatrixPhase, kInclusionPhase, bonded(p.interface_stiffness));
+    table->set(kInclusionPhase, kInclusionPhase, bonded(p.inclusion_stiffness));
     for (const int phase : {kMatrixPhase, kInclusionPhase}) {
-      table->set(phase, kUpperPhase, {0.0, bond_with(p.upper_stiffness, p), debris});
-      const std::optional<CohesiveContactParameters> lower_law =
-          p.lower_cohesion > 0.0
-              ? std::optional(CohesiveContactParameters{p.lower_cohesion, p.cohesion_distance, 0.0})
-              : std::nullopt;
-      table->set(phase, kLowerPhase, {0.0, std::nullopt, lower_law});
+      table->set(phase, kUpperPhase, bonded(p.upper_stiffness));
+      table->set(phase, kLowerPhase, {p.friction, std::nullopt, cohesion_of(p.lower_cohesion)});
     }
   } catch (const Error& error) {
     throw Error(std::string("-scene wear (the -wear_*_stiffness, -wear_energy, -wear_cutoff and "
@@ -258,6 +263,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     SceneStepping settling{p.settle_steps, p.settle_time_step, 1.0};
     MoreauJeanOptions settle_options = scene::stepper_options(settling, 0.1 * p.mean_radius, 0.0);
     settle_options.period = period;
+    settle_options.time_unit = kWearTimeUnit;
+    settle_options.unit_system = kWearUnitSystem;
     MoreauJeanStepper settler(std::move(state), {}, settle_options);
     // Its own solver, options prefixed by wear_settle_ (-wear_settle_cs_tol …): the compaction
     // needs no accuracy of the shear's solves, and a rearranging unbonded bed is where NSGS is
@@ -283,6 +290,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   MoreauJeanOptions options = scene::stepper_options(p.stepping, 0.1 * p.mean_radius, 0.0);
   options.period = period;
   options.interactions = table;
+  options.time_unit = kWearTimeUnit;
+  options.unit_system = kWearUnitSystem;
   MoreauJeanStepper stepper(std::move(state), {}, options);
   result.bonds = stepper.create_bonds(p.bonding_distance);
   // Initial bonds of each sample disc (n_i⁰ of eq. 7), by contactor = body index of the discs.

@@ -44,8 +44,10 @@ inline constexpr int kLowerPhase = 3;
 // The phases' names, by number, as the run file's /run attribute phase_names gives them to
 // readers of contactor_phases (tools/, ParaView users).
 inline constexpr const char* kWearPhaseNames = "matrix,inclusion,upper_body,lower_body";
-// The scene works in µm, µs and ng (docs/wear.md, "Units"): the run file's /run time_unit.
+// The scene works in µm, µs and ng (docs/wear.md, "Units"): the run file's /run time_unit, and
+// the units of the stepper's messages and of its dumped problems' descriptions.
 inline constexpr const char* kWearTimeUnit = "us";
+inline constexpr const char* kWearUnitSystem = "units um, us, ng (forces uN, stresses MPa)";
 
 struct WearParameters {
   SceneStepping stepping{1500, 1e-4, 0.5};  // h = 1e-4 µs = 1e-10 s, the paper's
@@ -84,6 +86,15 @@ struct WearParameters {
   int seed = 1;                     // -wear_seed
   int settle_steps = 150;           // -wear_settle_steps: compaction under F before bonding
   double settle_time_step = 1e-3;   // -wear_settle_dt: its time step, µs
+  // Local friction (the paper: "inter-particle friction is zero (μ = 0)", §2.2.1, for its one
+  // law). -wear_friction: μ of the contacts without a bond — the third body's among itself and
+  // with the first bodies, the friction surface — Signorini–Coulomb's or the cohesive contact
+  // law's. -wear_bond_friction: μ of the bonds' Coulomb part (Raous's μ, acting on the reaction
+  // less the adhesive one). Apart because their costs differ by an order of magnitude: friction
+  // in the bonded network makes its contact problems hard for every strategy (docs/wear.md,
+  // "Local friction"). The compaction before bonding is frictionless whatever they are.
+  double friction = 0.0;
+  double bond_friction = 0.0;
 };
 
 // The measures of one step (paper §2.4).
