@@ -155,6 +155,19 @@ struct LawsDatasets {
 };
 const LawsDatasets laws_datasets;
 
+// fclib's solution and guesses (pairs r, u) and the global problem's group, which this reader
+// recognises to refuse.
+struct SolutionDatasets {
+  std::string solution = "/solution";
+  std::string guesses = "/guesses";
+  std::string number_of_guesses = guesses + "/number_of_guesses";
+  std::string global_group = "/fclib_global";
+  std::string guess(std::int64_t k) const { return guesses + "/" + std::to_string(k); }
+  static std::string r(const std::string& pair) { return pair + "/r"; }
+  static std::string u(const std::string& pair) { return pair + "/u"; }
+};
+const SolutionDatasets solution_datasets;
+
 // ---------------------------------------------------------------------------------------------
 // Reading
 
@@ -166,6 +179,7 @@ const LawsDatasets laws_datasets;
 const std::vector<std::string>& looked_up_names() {
   static const std::vector<std::string> names = [] {
     const LocalDatasets& local = local_datasets;
+    const SolutionDatasets& pairs = solution_datasets;
     std::vector<std::string> list = {local.spacedim,
                                      local.m,
                                      local.n,
@@ -179,10 +193,10 @@ const std::vector<std::string>& looked_up_names() {
                                      local.title,
                                      local.description,
                                      local.math_info,
-                                     "/fclib_global",
-                                     "/solution/r",
-                                     "/solution/u",
-                                     "/guesses/number_of_guesses",
+                                     pairs.global_group,
+                                     pairs.r(pairs.solution),
+                                     pairs.u(pairs.solution),
+                                     pairs.number_of_guesses,
                                      laws_datasets.format_version,
                                      laws_datasets.law_names,
                                      laws_datasets.count,
@@ -190,7 +204,8 @@ const std::vector<std::string>& looked_up_names() {
                                      laws_datasets.values,
                                      laws_datasets.law_index};
     for (int k = 1; k <= 3; ++k)
-      for (const char* part : {"/r", "/u"}) list.push_back("/guesses/" + std::to_string(k) + part);
+      for (const std::string& name : {pairs.r(pairs.guess(k)), pairs.u(pairs.guess(k))})
+        list.push_back(name);
     return list;
   }();
   return names;
@@ -222,10 +237,9 @@ class FclibReader {
       throw Error("cannot open problem file '" + path +
                   "': HDF5 cannot open it (is another program writing it?)");
     if (!has(local_datasets.group)) {
-      if (has("/fclib_global"))
-        throw Error("problem file '" + path +
-                    "' holds a global problem (/fclib_global); global problems are not "
-                    "supported yet");
+      if (has(solution_datasets.global_group))
+        throw Error("problem file '" + path + "' holds a global problem (" +
+                    solution_datasets.global_group + "); global problems are not supported yet");
       throw Error("problem file '" + path + "' is not an fclib file (no " + local_datasets.group +
                   " group)");
     }
@@ -541,20 +555,17 @@ CompressedRows read_delassus(const FclibReader& file, const LocalSizes& sizes) {
 
 // Number of guesses: /guesses/number_of_guesses, or the groups 1, 2, … when it is absent.
 std::int64_t guess_count(const FclibReader& file) {
-  if (!file.has("/guesses")) return 0;
-  if (file.has("/guesses/number_of_guesses")) {
-    const std::int64_t count = file.read_integer("/guesses/number_of_guesses");
+  const SolutionDatasets& pairs = solution_datasets;
+  if (!file.has(pairs.guesses)) return 0;
+  if (file.has(pairs.number_of_guesses)) {
+    const std::int64_t count = file.read_integer(pairs.number_of_guesses);
     if (count < 0)
-      file.fail("/guesses/number_of_guesses = " + str(count) + " is not allowed; must be >= 0");
+      file.fail(pairs.number_of_guesses + " = " + str(count) + " is not allowed; must be >= 0");
     return count;
   }
   std::int64_t count = 0;
-  while (file.has("/guesses/" + str(count + 1))) ++count;
+  while (file.has(pairs.guess(count + 1))) ++count;
   return count;
-}
-
-std::string guess_group(std::int64_t k) {
-  return "/guesses/" + str(k);
 }
 
 std::string unknowns_requirement(std::int64_t m) {
@@ -563,8 +574,8 @@ std::string unknowns_requirement(std::int64_t m) {
 
 FclibSolution read_pair(const FclibReader& file, const std::string& group, std::int64_t m) {
   FclibSolution pair;
-  pair.impulse = file.read_vector(group + "/r", m, unknowns_requirement(m));
-  pair.velocity = file.read_vector(group + "/u", m, unknowns_requirement(m));
+  pair.impulse = file.read_vector(SolutionDatasets::r(group), m, unknowns_requirement(m));
+  pair.velocity = file.read_vector(SolutionDatasets::u(group), m, unknowns_requirement(m));
   return pair;
 }
 
@@ -853,9 +864,10 @@ void write_local_file(FclibWriter& file, const ContactProblem& problem, const Fc
   }
   if (laws != nullptr) write_laws(file, *laws);
   if (solution != nullptr) {
-    file.group("/solution");
-    file.reals("/solution/r", solution->impulse);
-    file.reals("/solution/u", solution->velocity);
+    const SolutionDatasets& pairs = solution_datasets;
+    file.group(pairs.solution);
+    file.reals(pairs.r(pairs.solution), solution->impulse);
+    file.reals(pairs.u(pairs.solution), solution->velocity);
   }
   file.finish();
 }
@@ -880,7 +892,8 @@ ContactProblem read_fclib_problem(const std::string& path) {
   const bool has_guess = guess_count(file) > 0;
   std::vector<double> guess;
   if (has_guess)
-    guess = file.read_vector(guess_group(1) + "/r", sizes.m, unknowns_requirement(sizes.m));
+    guess = file.read_vector(SolutionDatasets::r(solution_datasets.guess(1)), sizes.m,
+                             unknowns_requirement(sizes.m));
   std::string title = file.read_string(local.title);
   std::string description = file.read_string(local.description);
   std::string math_info = file.read_string(local.math_info);
@@ -905,8 +918,8 @@ ContactProblem read_fclib_problem(const std::string& path) {
 std::optional<FclibSolution> read_fclib_solution(const std::string& path) {
   const FclibReader file(path);
   const LocalSizes sizes = read_local_sizes(file);
-  if (!file.has("/solution")) return std::nullopt;
-  return read_pair(file, "/solution", sizes.m);
+  if (!file.has(solution_datasets.solution)) return std::nullopt;
+  return read_pair(file, solution_datasets.solution, sizes.m);
 }
 
 std::vector<FclibSolution> read_fclib_guesses(const std::string& path) {
@@ -915,10 +928,11 @@ std::vector<FclibSolution> read_fclib_guesses(const std::string& path) {
   const std::int64_t count = guess_count(file);
   std::vector<FclibSolution> guesses;
   for (std::int64_t k = 1; k <= count; ++k) {
-    if (!file.has(guess_group(k)))
-      file.fail("/guesses/number_of_guesses = " + str(count) + " but " + guess_group(k) +
+    const std::string group = solution_datasets.guess(k);
+    if (!file.has(group))
+      file.fail(solution_datasets.number_of_guesses + " = " + str(count) + " but " + group +
                 " is missing");
-    guesses.push_back(read_pair(file, guess_group(k), sizes.m));
+    guesses.push_back(read_pair(file, group, sizes.m));
   }
   return guesses;
 }
