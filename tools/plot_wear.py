@@ -18,7 +18,7 @@ from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 import numpy as np  # noqa: E402
 
-from wear_run_file import run_text, wear_phases  # noqa: E402
+from wear_run_file import read_scene, run_text, wear_phases  # noqa: E402
 
 
 def main():
@@ -32,7 +32,7 @@ def main():
     except OSError as error:
         parser.error(f"cannot read the run file '{path}': {error}")
     with run_file as f:
-        scene = {key: f["scene"][key][:] for key in f["scene"]}
+        scene = read_scene(f)
         # Up to four snapshots carrying β_i (contactor_adhesion), evenly spread, the last
         # included (the paper's Fig. 10); else the last snapshot with the final β_i.
         names = sorted(f["snapshots"])

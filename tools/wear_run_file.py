@@ -34,12 +34,17 @@ def wear_phases(run_file):
     return phases
 
 
+def read_scene(run_file, names=None):
+    """{name: array} of the /scene time series of an open run file (h5py.File): all of them, or
+    only `names`."""
+    scene = run_file["scene"]
+    return {name: scene[name][:] for name in (scene if names is None else names)}
+
+
 def scene_series(path, names=None):
-    """{name: array} of the /scene time series of the run file at `path` (all of them, or only
-    `names`)."""
+    """read_scene of the run file at `path`."""
     with h5py.File(path) as f:
-        scene = f["scene"]
-        return {name: scene[name][:] for name in (scene if names is None else names)}
+        return read_scene(f, names)
 
 
 def damage_at(series, when):
