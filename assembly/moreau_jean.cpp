@@ -475,7 +475,7 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
       if (failure_handler_) where = failure_handler_(problem, record.step);
       throw Error("step " + std::to_string(record.step) + " (t = " + number(time_ + h) + " " +
                   options_.time_unit + ", " + std::to_string(record.contacts) +
-                  " contacts): the contact solve did not " + "converge: reason " + record.reason +
+                  " contacts): the contact solve did not converge: reason " + record.reason +
                   ", error " + number(summary.error) + " > tolerance " + number(summary.tolerance) +
                   " after " + std::to_string(summary.iterations) + " iterations (" +
                   summary.strategy + ")" + (where.empty() ? "" : "; " + where));

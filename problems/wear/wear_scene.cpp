@@ -108,6 +108,17 @@ std::vector<Band> inclusion_bands(const WearParameters& p) {
   return bands;
 }
 
+// The stepper's options of the scene's two stages (compaction, shear): the alert distance
+// (R̄ / 10), the period, the units.
+MoreauJeanOptions wear_stepper_options(const SceneStepping& stepping, const WearParameters& p,
+                                       double period) {
+  MoreauJeanOptions options = scene::stepper_options(stepping, 0.1 * p.mean_radius, 0.0);
+  options.period = period;
+  options.time_unit = kWearTimeUnit;
+  options.unit_system = kWearUnitSystem;
+  return options;
+}
+
 // A row of n touching discs of radius r centred at height y across the period: a rough wall.
 void add_rough_row(BodyState& state, double period, double radius_hint, double y, double density,
                    double depth, int phase) {
@@ -261,11 +272,7 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   if (p.settle_steps > 0) {
     state.imposed[lower] = DiscVector(0.0, 0.0, 0.0);
     SceneStepping settling{p.settle_steps, p.settle_time_step, 1.0};
-    MoreauJeanOptions settle_options = scene::stepper_options(settling, 0.1 * p.mean_radius, 0.0);
-    settle_options.period = period;
-    settle_options.time_unit = kWearTimeUnit;
-    settle_options.unit_system = kWearUnitSystem;
-    MoreauJeanStepper settler(std::move(state), {}, settle_options);
+    MoreauJeanStepper settler(std::move(state), {}, wear_stepper_options(settling, p, period));
     // Its own solver, options prefixed by wear_settle_ (-wear_settle_cs_tol …): the compaction
     // needs no accuracy of the shear's solves, and a rearranging unbonded bed is where NSGS is
     // slow.
@@ -287,11 +294,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     result.settle_descent = top + p.mean_radius - state.positions[upper].y();
   }
 
-  MoreauJeanOptions options = scene::stepper_options(p.stepping, 0.1 * p.mean_radius, 0.0);
-  options.period = period;
+  MoreauJeanOptions options = wear_stepper_options(p.stepping, p, period);
   options.interactions = table;
-  options.time_unit = kWearTimeUnit;
-  options.unit_system = kWearUnitSystem;
   MoreauJeanStepper stepper(std::move(state), {}, options);
   result.bonds = stepper.create_bonds(p.bonding_distance);
   // Initial bonds of each sample disc (n_i⁰ of eq. 7), by contactor = body index of the discs.
