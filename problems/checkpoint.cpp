@@ -327,14 +327,21 @@ bool ends_with(const std::string& text, const std::string& end) {
 // Options that change what a run writes or prints, never what it computes.
 bool may_differ_on_restart(const std::string& name) {
   static const char* const kNames[] = {
-      "steps",        "restart",       "checkpoint",    "output",
-      "help",         "log_view",      "wear_figures",  "no_signal_handler",
-      "options_left", "cs_dump_steps", "cs_dump_prefix"};
+      "steps",        "restart",       "checkpoint",     "output",
+      "help",         "log_view",      "wear_figures",   "no_signal_handler",
+      "options_left", "cs_dump_steps", "cs_dump_prefix", "restart_other_solver"};
   for (const char* known : kNames)
     if (name == known) return true;
   return name.rfind("checkpoint_", 0) == 0 || name.rfind("output_", 0) == 0 ||
          name.find("monitor") != std::string::npos || ends_with(name, "_view") ||
          ends_with(name, "_converged_reason");
+}
+
+// The contact solver of the run's steps (-cs_type, -cs_tol, -cs_nsn_*, …): it changes how
+// each step is solved, not the scene. The wear scene's settling solver (-wear_settle_cs_*) is
+// not one of them: the restart settles the sample again and must get the checkpoint's.
+bool is_solver_option(const std::string& name) {
+  return name.rfind("cs_", 0) == 0;
 }
 
 }  // namespace
@@ -441,8 +448,9 @@ Checkpoint::Checkpoint(std::string path) : path_(std::move(path)) {
   if (has_output_) output_ = read.group("/output");
 }
 
-void Checkpoint::check_options(const std::string& scene, const std::string& command,
-                               int steps) const {
+std::vector<std::string> Checkpoint::check_options(const std::string& scene,
+                                                   const std::string& command, int steps,
+                                                   bool other_solver) const {
   if (scene != scene_)
     throw Error("option -restart: checkpoint '" + path_ + "' is of -scene " + scene_ +
                 ", not of -scene " + scene);
@@ -460,15 +468,21 @@ void Checkpoint::check_options(const std::string& scene, const std::string& comm
   };
   std::map<std::string, std::string> names = saved;
   names.insert(now.begin(), now.end());
+  std::vector<std::string> solver_changes;
   for (const auto& [name, ignored] : names) {
     if (may_differ_on_restart(name)) continue;
     const std::string before = describe(saved, name), after = describe(now, name);
-    if (before != after)
-      throw Error("option -" + name + ": " + after + " on -restart, " + before +
-                  " in checkpoint '" + path_ + "'; a restart must keep the options that change " +
-                  "results (only -steps, -output*, -checkpoint*, -cs_dump_*, monitors and views " +
-                  "may differ)");
+    if (before == after) continue;
+    if (other_solver && is_solver_option(name)) {
+      solver_changes.push_back("-" + name + " " + after + " (checkpoint: " + before + ")");
+      continue;
+    }
+    throw Error("option -" + name + ": " + after + " on -restart, " + before + " in checkpoint '" +
+                path_ + "'; a restart must keep the options that change results (only -steps, " +
+                "-output*, -checkpoint*, -cs_dump_*, monitors and views may differ; the " +
+                "solver's -cs_* too with -restart_other_solver)");
   }
+  return solver_changes;
 }
 
 const StepperSnapshot& Checkpoint::snapshot_for(const MoreauJeanStepper& stepper) const {

@@ -26,6 +26,7 @@
 #include "solvers/hdf5_file.hpp"
 
 #include <string>
+#include <vector>
 
 namespace delassus {
 
@@ -49,8 +50,11 @@ class Checkpoint {
   // Refuses (Error naming the option and both values) when `command`, the restarted run's
   // options, differs from the checkpoint's in anything but what may change on a restart:
   // -steps (which must exceed the checkpoint's step, unless 0), -restart, -checkpoint*,
-  // -output*, -cs_dump_*, -help, -log_view, -wear_figures and monitors / views.
-  void check_options(const std::string& scene, const std::string& command, int steps) const;
+  // -output*, -cs_dump_*, -help, -log_view, -wear_figures and monitors / views; with
+  // `other_solver` (-restart_other_solver) the contact solver's -cs_* options too, and then
+  // returns those that differ ("-cs_tol '1e-6' (checkpoint: not given)"), for the run to say so.
+  std::vector<std::string> check_options(const std::string& scene, const std::string& command,
+                                         int steps, bool other_solver) const;
 
   // The stepper's state, after checking that `stepper` (built from the options) has the same
   // bodies (masses, inertias), contactors (radii, owners) and walls as the checkpoint's (Error

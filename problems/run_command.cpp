@@ -35,6 +35,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace delassus {
 
@@ -49,6 +50,7 @@ struct RunFiles {
   int checkpoint_every = 0;         // 0: not by steps
   double checkpoint_seconds = 0.0;  // 0: not by wall time
   std::optional<std::string> restart;
+  bool restart_other_solver = false;  // the solver's -cs_* options may differ on -restart
 };
 
 struct RunOptions {
@@ -153,6 +155,13 @@ PetscErrorCode read_run_options(RunOptions* options) {
   PetscCall(PetscOptionsString("-restart", "Continue the run from this checkpoint file", "run",
                                text, text, sizeof text, &set));
   if (set) options->files.restart = text;
+  PetscBool other_solver = PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-restart_other_solver",
+                             "With -restart: the contact solver's -cs_* options may differ from "
+                             "the checkpoint's (the steps after it then differ from the "
+                             "uninterrupted run's)",
+                             "run", other_solver, &other_solver, nullptr));
+  options->files.restart_other_solver = other_solver == PETSC_TRUE;
 
   DropParameters& drop = options->drop;
   PetscCall(disc_options(PetscOptionsObject, "drop", &drop.radius, &drop.density, &drop.depth,
@@ -317,9 +326,12 @@ class RunRecorder {
       throw Error(std::string("option ") +
                   (files.checkpoint_every > 0 ? "-checkpoint_every" : "-checkpoint_seconds") +
                   " needs -checkpoint FILE, the file to write");
+    if (files.restart_other_solver && !files.restart)
+      throw Error("option -restart_other_solver needs -restart FILE, the checkpoint to continue");
     if (files.restart) {
       restart_.emplace(*files.restart);
-      restart_->check_options(description_.scene, description_.command, steps);
+      solver_changes_ = restart_->check_options(description_.scene, description_.command, steps,
+                                                files.restart_other_solver);
       if (files.output && !restart_->has_output())
         throw Error("option -output: checkpoint '" + *files.restart +
                     "' holds no output (its run had no -output), so a restarted run cannot "
@@ -335,8 +347,14 @@ class RunRecorder {
       description_.theta = stepper.options().theta;
       stepper.set_failure_handler([this](const ContactProblem& problem, int step) {
         const std::string file = dumps_.write_failed(step, problem);
-        return "its contact problem is in " + file + " (replay: delassus solve -problem " + file +
-               ")";
+        std::string where =
+            "its contact problem is in " + file + " (replay: delassus solve -problem " + file + ")";
+        if (last_checkpoint_step_ >= 0)
+          where += "; to go on from the checkpoint of step " +
+                   std::to_string(last_checkpoint_step_) + " with another solver: delassus run " +
+                   "<the same options> -restart " + last_checkpoint_path_ +
+                   " -restart_other_solver -cs_<option> <value>";
+        return where;
       });
       if (restart_) {
         try {
@@ -347,8 +365,20 @@ class RunRecorder {
         if (files_.output)
           output_ = std::make_unique<RunOutput>(*files_.output, restart_->output_group(),
                                                 restart_->path());
+        last_checkpoint_path_ = restart_->path();
+        last_checkpoint_step_ = stepper.steps();
         std::printf("restarted from %s at step %d (t = %.9g %s)\n", restart_->path().c_str(),
                     stepper.steps(), stepper.time(), description_.time_unit.c_str());
+        if (!solver_changes_.empty()) {
+          std::string changes;
+          for (const std::string& change : solver_changes_)
+            changes += (changes.empty() ? "" : ", ") + change;
+          std::printf(
+              "  with another contact solver (-restart_other_solver): %s; from step %d "
+              "on the run is not the uninterrupted one\n",
+              changes.c_str(), stepper.steps() + 1);
+          if (output_) output_->note_solver_change(stepper.steps() + 1, changes);
+        }
         first_step_ = stepper.steps() + 1;
         restart_.reset();  // closes the checkpoint: the run may write over it
       } else if (files_.output) {
@@ -433,6 +463,8 @@ class RunRecorder {
     write_checkpoint(*files_.checkpoint, description_.scene, description_.command, stepper,
                      output_.get());
     last_checkpoint_ = now;
+    last_checkpoint_path_ = *files_.checkpoint;
+    last_checkpoint_step_ = record.step;
   }
 
   RunFiles files_;
@@ -440,6 +472,10 @@ class RunRecorder {
   RunDescription description_;
   ProblemDumps dumps_;
   std::optional<Checkpoint> restart_;
+  std::vector<std::string> solver_changes_;  // -cs_* options changed by -restart_other_solver
+  // The last whole checkpoint of this run (written, or restarted from): named when a step fails.
+  std::string last_checkpoint_path_;
+  int last_checkpoint_step_ = -1;
   std::optional<StopSignals> signals_;
   std::unique_ptr<RunOutput> output_;
   std::map<std::string, std::vector<double>> fields_;  // the latest per-contactor fields

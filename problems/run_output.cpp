@@ -311,6 +311,26 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
               phases.data());
 }
 
+void RunOutput::note_solver_change(int step, const std::string& changes) {
+  constexpr const char* kName = "solver_changes";
+  const Hdf5Handle run = hdf5_group_handle(H5Gopen2(file_.get(), "/run", H5P_DEFAULT));
+  if (!run) fail(path_, "group /run");
+  std::string lines;
+  if (H5Aexists(run.get(), kName) > 0) {  // an earlier restart's, copied from the checkpoint
+    const Hdf5Handle attribute(H5Aopen(run.get(), kName, H5P_DEFAULT), H5Aclose);
+    const Hdf5Handle type(attribute ? H5Aget_type(attribute.get()) : H5I_INVALID_HID, H5Tclose);
+    if (!type) fail(path_, std::string("attribute /run ") + kName);
+    std::string text(H5Tget_size(type.get()), '\0');
+    if (H5Aread(attribute.get(), type.get(), text.data()) < 0)
+      fail(path_, std::string("attribute /run ") + kName);
+    lines = text.c_str();
+    lines += "\n";
+    if (H5Adelete(run.get(), kName) < 0) fail(path_, std::string("attribute /run ") + kName);
+  }
+  lines += "from step " + std::to_string(step) + ": " + changes;
+  string_attribute(path_, run.get(), kName, lines);
+}
+
 void RunOutput::snapshot_field(int step, const std::string& name, std::span<const double> values) {
   char group_name[32];
   std::snprintf(group_name, sizeof group_name, "/snapshots/%06d", step);

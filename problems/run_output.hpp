@@ -67,6 +67,9 @@ class RunOutput {
 
   void append(const StepRecord& record);
   void snapshot(const BodyState& state, int step, double time);
+  // Appends "from step <step>: <changes>" to the /run attribute solver_changes (one line per
+  // restart that changed the contact solver's options; the attribute is absent otherwise).
+  void note_solver_change(int step, const std::string& changes);
   // A per-contactor field (one value per contactor) into the snapshot of `step`, if that
   // snapshot was taken and has no such field yet.
   void snapshot_field(int step, const std::string& name, std::span<const double> values);

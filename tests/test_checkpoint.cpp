@@ -2,7 +2,8 @@
 // with SIGKILL or stopped by SIGTERM / SIGINT and restarted from its checkpoint writes the same
 // -output datasets, bit for bit, as the run that was never interrupted; malformed checkpoints,
 // a restart with other physics and out-of-range checkpoint options are refused with a message
-// naming the file or the option.
+// naming the file or the option; -restart_other_solver lets the contact solver's options change
+// and the run says so.
 
 #include "cli_runner.hpp"
 #include "scratch_directory.hpp"
@@ -411,7 +412,11 @@ TEST_CASE("a restart with other physics, or bad checkpoint options, is refused n
   };
   const std::vector<Case> cases = {
       {"-steps 30 -column_friction 0.5 -restart " + good, "option -column_friction: '0.5'"},
-      {"-steps 30 -cs_tol 1e-6 -restart " + good, "option -cs_tol: '1e-6'"},
+      {"-steps 30 -cs_tol 1e-6 -restart " + good,
+       "option -cs_tol: '1e-6' on -restart, not given in checkpoint '" + good +
+           "'; a restart must keep the options that change results (only -steps, -output*, "
+           "-checkpoint*, -cs_dump_*, monitors and views may differ; the solver's -cs_* too with "
+           "-restart_other_solver)"},
       {"-steps 6 -restart " + good, "option -steps: value 6 is not allowed with -restart"},
       {"-checkpoint_every -1 -checkpoint x.h5", "option -checkpoint_every: value -1"},
       {"-checkpoint_seconds -2 -checkpoint x.h5", "option -checkpoint_seconds: value -2"},
@@ -425,5 +430,86 @@ TEST_CASE("a restart with other physics, or bad checkpoint options, is refused n
     CHECK_THAT(run.output, Contains(c.message));
     CHECK_FALSE(fs::exists(directory / "never.h5"));
     CHECK_FALSE(fs::exists("x.h5"));
+  }
+}
+
+TEST_CASE("a restart with -restart_other_solver may change -cs_*, says so and records it",
+          "[checkpoint]") {
+  const auto directory = scratch_directory("checkpoint_other_solver");
+  const std::string good = column_checkpoint(directory);
+  const std::string output = (directory / "continued.h5").string();
+  const std::string never = (directory / "never.h5").string();  // refused runs' -output
+  const std::string run = "run -scene column -steps 12 -restart " + good + " -output ";
+  SECTION("a solver option changed") {
+    const CommandResult restarted = run_cli(run + output + " -restart_other_solver -cs_tol 1e-6");
+    INFO(restarted.output);
+    REQUIRE(restarted.status == 0);
+    const std::string change = "-cs_tol '1e-6' (checkpoint: not given)";
+    CHECK_THAT(restarted.output,
+               Contains("with another contact solver (-restart_other_solver): " + change +
+                        "; from step 7 on the run is not the uninterrupted one"));
+    const Hdf5Handle file =
+        delassus::hdf5_file_handle(H5Fopen(output.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    REQUIRE(file);
+    const Hdf5Handle attribute(
+        H5Aopen_by_name(file.get(), "/run", "solver_changes", H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    REQUIRE(attribute);
+    const Hdf5Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    std::string text(H5Tget_size(type.get()), '\0');
+    REQUIRE(H5Aread(attribute.get(), type.get(), text.data()) >= 0);
+    CHECK(std::string(text.c_str()) == "from step 7: " + change);
+  }
+  SECTION("a failing step names the last checkpoint; the run goes on from it") {
+    // Three NSGS sweeps solve the chain until its impact, at step 3.
+    const std::string checkpoint = (directory / "chain.checkpoint.h5").string();
+    const fs::path chain_output = directory / "chain.h5";
+    const std::string chain =
+        "run -scene chain -steps 20 -cs_fallback none -checkpoint_every 1 "
+        "-checkpoint " +
+        checkpoint + " -cs_dump_prefix " + (directory / "chain").string() + " -output " +
+        chain_output.string();
+    const CommandResult failed = run_cli(chain + " -cs_max_it 3");
+    INFO(failed.output);
+    CHECK(failed.status == 1);
+    CHECK_THAT(failed.output,
+               Contains("step 3 (t = 0.003 s") && Contains("did not converge") &&
+                   Contains("; to go on from the checkpoint of step 2 with another solver: "
+                            "delassus run <the same options> -restart " +
+                            checkpoint + " -restart_other_solver -cs_<option> <value>"));
+    CHECK_FALSE(fs::exists(chain_output));
+    CHECK(checkpoint_step(checkpoint) == 2);
+    const CommandResult restarted =
+        run_cli(chain + " -restart " + checkpoint + " -restart_other_solver -cs_max_it 100000");
+    INFO(restarted.output);
+    CHECK(restarted.status == 0);
+    CHECK_THAT(restarted.output,
+               Contains("restarted from " + checkpoint + " at step 2") &&
+                   Contains("-cs_max_it '100000' (checkpoint: '3'); from step 3 on"));
+    CHECK(fs::exists(chain_output));
+  }
+  SECTION("the same solver: nothing to say") {
+    const CommandResult restarted = run_cli(run + output + " -restart_other_solver");
+    INFO(restarted.output);
+    REQUIRE(restarted.status == 0);
+    CHECK_THAT(restarted.output, !Contains("another contact solver"));
+    const Hdf5Handle file =
+        delassus::hdf5_file_handle(H5Fopen(output.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    REQUIRE(file);
+    CHECK(H5Aexists_by_name(file.get(), "/run", "solver_changes", H5P_DEFAULT) == 0);
+  }
+  SECTION("the physics still may not change") {
+    const CommandResult refused =
+        run_cli(run + never + " -restart_other_solver -column_friction 0.5");
+    INFO(refused.output);
+    CHECK(refused.status == 1);
+    CHECK_THAT(refused.output, Contains("option -column_friction: '0.5'"));
+    CHECK_FALSE(fs::exists(never));
+  }
+  SECTION("without -restart") {
+    const CommandResult refused =
+        run_cli("run -scene column -steps 12 -restart_other_solver -output " + never);
+    CHECK(refused.status == 1);
+    CHECK_THAT(refused.output, Contains("option -restart_other_solver needs -restart FILE"));
+    CHECK_FALSE(fs::exists(never));
   }
 }
