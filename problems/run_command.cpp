@@ -43,7 +43,8 @@ namespace {
 
 struct RunFiles {
   std::optional<std::string> output;
-  int output_every = 0;  // 0: snapshots before the first and after the last step only
+  int output_every = 0;             // 0: snapshots before the first and after the last step only
+  bool output_every_given = false;  // else the scene's default (the wear scene's: -steps / 4)
   std::optional<std::string> dump_steps_text;
   std::string dump_prefix;  // default: the scene's name
   std::optional<std::string> checkpoint;
@@ -127,9 +128,14 @@ PetscErrorCode read_run_options(RunOptions* options) {
   PetscCall(PetscOptionsString("-output", "HDF5 file of the run: step records and snapshots", "run",
                                text, text, sizeof text, &set));
   if (set) options->files.output = text;
-  PetscCall(int_option(PetscOptionsObject, "-output_every",
-                       "A snapshot every K steps in -output (0: first and last only)",
-                       &options->files.output_every));
+  PetscInt output_every = options->files.output_every;
+  PetscBool output_every_given = PETSC_FALSE;
+  PetscCall(PetscOptionsInt("-output_every",
+                            "A snapshot every K steps in -output (0: first and last only; "
+                            "default 0, the wear scene's a quarter of -steps)",
+                            "run", output_every, &output_every, &output_every_given));
+  options->files.output_every = static_cast<int>(output_every);
+  options->files.output_every_given = output_every_given == PETSC_TRUE;
   text[0] = '\0';
   PetscCall(PetscOptionsString(
       "-cs_dump_steps", "Write the contact problems of steps FIRST:LAST:STRIDE to fclib files",
@@ -625,6 +631,9 @@ int run_run_command() {
 
   const std::string& scene = options.scene;
   const bool wear = scene == "wear";
+  // The wear run's β_i at four times (the paper's Fig. 10) unless -output_every says otherwise.
+  if (wear && !options.files.output_every_given)
+    options.files.output_every = options.stepping_of_scene().steps / 4;
   RunRecorder recorder(
       options.files,
       {scene, 0.0, 0.0, command_line(), wear ? kWearPhaseNames : "", wear ? kWearTimeUnit : "s"},

@@ -80,8 +80,20 @@ def main():
     figure.tight_layout()
     figure.savefig(prefix + "-damage.png", dpi=110)
 
-    figure, axes = plt.subplots(len(snapshots), 1, figsize=(10, 4.5 * len(snapshots)),
-                                squeeze=False)
+    # One panel per snapshot, stacked, each as tall as the sample's aspect asks (a 20 x 10 µm
+    # sample with its first bodies: 3.6 in of an 8 in wide figure), plus its title line.
+    last = snapshots[-1][0]
+    lowest = (last["contactor_centres"][:, 1] - last["contactor_radii"]).min()
+    highest = (last["contactor_centres"][:, 1] + last["contactor_radii"]).max()
+    upper_discs = np.flatnonzero(last["contactor_phases"] == phase["upper_body"])
+    width = 2.0 * last["contactor_radii"][upper_discs].sum() if len(upper_discs) else \
+        np.ptp(last["contactor_centres"][:, 0])
+    panel = 6.4 * (highest - lowest) / width
+    figure, axes = plt.subplots(len(snapshots), 1, sharex=True, squeeze=False,
+                                figsize=(8, len(snapshots) * (panel + 0.45) + 0.9),
+                                layout="constrained")
+    figure.suptitle("adhesion β_i of each particle (eq. 7; white dots: inclusions; grey: first "
+                    "bodies)", fontsize=10)
     for axis, (snapshot, when) in zip(axes[:, 0], snapshots):
         centres = snapshot["contactor_centres"].copy()
         radii = snapshot["contactor_radii"]
@@ -111,11 +123,11 @@ def main():
         axis.add_collection(PatchCollection(bodies, facecolor="0.6", edgecolor="none"))
         axis.set_aspect("equal")
         axis.autoscale_view()
-        axis.set_xlabel("x (µm)")
         axis.set_ylabel("y (µm)")
-        axis.set_title(f"adhesion β_i of each particle at t = {when:.4g} µs "
-                       "(white dots: inclusions; grey: first bodies)", fontsize=9)
-    figure.colorbar(collection, ax=axes[:, 0].tolist(), label="β_i (eq. 7)")
+        axis.set_title(f"t = {when:.4g} µs", fontsize=9)
+    axes[-1, 0].set_xlabel("x (µm)")
+    figure.colorbar(collection, ax=axes[:, 0].tolist(), label="β_i (eq. 7)",
+                    shrink=min(1.0, 0.5 + 0.5 / len(snapshots)))
     figure.savefig(prefix + "-particles.png", dpi=110)
     print(f"wrote {prefix}-damage.png and {prefix}-particles.png")
 
