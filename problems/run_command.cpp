@@ -351,6 +351,7 @@ class RunRecorder {
     observer.started = [this](MoreauJeanStepper& stepper) {
       description_.time_step = stepper.options().time_step;
       description_.theta = stepper.options().theta;
+      description_.time_unit = stepper.options().time_unit;  // the scene's (the wear's: us)
       stepper.set_failure_handler([this](const ContactProblem& problem, int step) {
         const std::string file = dumps_.write_failed(step, problem);
         std::string where =
@@ -634,10 +635,9 @@ int run_run_command() {
   // The wear run's β_i at four times (the paper's Fig. 10) unless -output_every says otherwise.
   if (wear && !options.files.output_every_given)
     options.files.output_every = options.stepping_of_scene().steps / 4;
-  RunRecorder recorder(
-      options.files,
-      {scene, 0.0, 0.0, command_line(), wear ? kWearPhaseNames : "", wear ? kWearTimeUnit : "s"},
-      options.stepping_of_scene().steps);
+  RunRecorder recorder(options.files,
+                       {scene, 0.0, 0.0, command_line(), wear ? kWearPhaseNames : ""},
+                       options.stepping_of_scene().steps);
   try {
     run_scene(options, solver, recorder);
   } catch (const RunInterrupted& interrupted) {

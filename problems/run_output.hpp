@@ -48,8 +48,9 @@ struct RunDescription {
   // What contactor_phases 0, 1, … mean, comma-separated (the wear scene's
   // "matrix,inclusion,upper_body,lower_body"); empty for scenes of one phase: not written.
   std::string phase_names;
-  // The unit of every time of the run (/steps/time, /scene/time, the snapshots' time): "s",
-  // or "us" for the wear scene, which works in µm, µs and ng (docs/wear.md, "Units").
+  // The unit of every time of the run (/steps/time, /scene/time, the snapshots' time): the
+  // scene's stepper's (MoreauJeanOptions::time_unit, taken when the scene starts): "s", or "us"
+  // for the wear scene, which works in µm, µs and ng (docs/wear.md, "Units").
   std::string time_unit = "s";
 };
 
