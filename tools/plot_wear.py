@@ -82,12 +82,14 @@ def main():
 
     # One panel per snapshot, stacked, each as tall as the sample's aspect asks (a 20 x 10 µm
     # sample with its first bodies: 3.6 in of an 8 in wide figure), plus its title line.
+    # Positions are unwrapped (periodic x): each panel wraps them into one period, that of the
+    # upper body's row of touching discs, 2 r per disc (the same discs in every snapshot).
     last = snapshots[-1][0]
     lowest = (last["contactor_centres"][:, 1] - last["contactor_radii"]).min()
     highest = (last["contactor_centres"][:, 1] + last["contactor_radii"]).max()
     upper_discs = np.flatnonzero(last["contactor_phases"] == phase["upper_body"])
-    width = 2.0 * last["contactor_radii"][upper_discs].sum() if len(upper_discs) else \
-        np.ptp(last["contactor_centres"][:, 0])
+    period = 2.0 * last["contactor_radii"][upper_discs].sum() if len(upper_discs) else None
+    width = period if period else np.ptp(last["contactor_centres"][:, 0])
     panel = 6.4 * (highest - lowest) / width
     figure, axes = plt.subplots(len(snapshots), 1, sharex=True, squeeze=False,
                                 figsize=(8, len(snapshots) * (panel + 0.45) + 0.9),
@@ -104,11 +106,8 @@ def main():
         else:
             adhesion = scene["particle_adhesion"]
             values = adhesion[sample] if len(adhesion) == len(sample) else np.ones(len(sample))
-        # Positions are unwrapped (periodic x): wrap them into one period, that of the upper
-        # body's row of touching discs, 2 r per disc.
-        upper = np.flatnonzero(phases == phase["upper_body"])
-        if len(upper) > 0:
-            centres[:, 0] = np.mod(centres[:, 0], 2.0 * radii[upper].sum())
+        if period:
+            centres[:, 0] = np.mod(centres[:, 0], period)
         discs = [Circle(centres[c], radii[c]) for c in sample]
         collection = PatchCollection(discs, cmap="viridis", edgecolor="none")
         collection.set_array(values)
