@@ -3,10 +3,10 @@
 #include "solvers/atomic_write.hpp"
 #include "solvers/error.hpp"
 #include "solvers/hdf5_probe.hpp"
+#include "solvers/hdf5_reading.hpp"
 #include "solvers/hdf5_writing.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -196,15 +196,10 @@ class Reader {
 
   std::string string_attribute(hid_t object, const char* name) const {
     const Hdf5Handle attribute = open_attribute(object, name);
-    const Hdf5Handle type(H5Aget_type(attribute.get()), H5Tclose);
-    if (!type || H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
-      fail(std::string("attribute ") + name + " is not a fixed-length string");
-    const std::size_t size = H5Tget_size(type.get());
-    if (size == 0 || size > file_size_) fail(std::string("attribute ") + name + " is too long");
-    std::string text(size, '\0');
-    if (H5Aread(attribute.get(), type.get(), text.data()) < 0)
-      fail(std::string("attribute ") + name + " cannot be read");
-    text.resize(std::strlen(text.c_str()));
+    std::string text;
+    const Hdf5StringRead outcome = read_hdf5_string_attribute(attribute.get(), file_size_, text);
+    if (outcome != Hdf5StringRead::read)
+      fail(std::string("attribute ") + name + " " + describe(outcome));
     return text;
   }
 

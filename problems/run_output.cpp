@@ -4,6 +4,7 @@
 
 #include "solvers/atomic_write.hpp"
 #include "solvers/error.hpp"
+#include "solvers/hdf5_reading.hpp"
 #include "solvers/hdf5_writing.hpp"
 
 #include <algorithm>
@@ -313,17 +314,19 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
 
 void RunOutput::note_solver_change(int step, const std::string& changes) {
   constexpr const char* kName = "solver_changes";
+  // One line a restart, each a few hundred bytes: a size beyond this is a corrupt checkpoint.
+  constexpr std::size_t kLongestSolverChanges = std::size_t{1} << 20;
   const Hdf5Handle run = hdf5_group_handle(H5Gopen2(file_.get(), "/run", H5P_DEFAULT));
   if (!run) fail(path_, "group /run");
   std::string lines;
   if (H5Aexists(run.get(), kName) > 0) {  // an earlier restart's, copied from the checkpoint
     const Hdf5Handle attribute(H5Aopen(run.get(), kName, H5P_DEFAULT), H5Aclose);
-    const Hdf5Handle type(attribute ? H5Aget_type(attribute.get()) : H5I_INVALID_HID, H5Tclose);
-    if (!type) fail(path_, std::string("attribute /run ") + kName);
-    std::string text(H5Tget_size(type.get()), '\0');
-    if (H5Aread(attribute.get(), type.get(), text.data()) < 0)
-      fail(path_, std::string("attribute /run ") + kName);
-    lines = text.c_str();
+    const Hdf5StringRead outcome =
+        attribute ? read_hdf5_string_attribute(attribute.get(), kLongestSolverChanges, lines)
+                  : Hdf5StringRead::unreadable;
+    if (outcome != Hdf5StringRead::read)
+      fail(path_,
+           std::string("attribute /run ") + kName + " (from the checkpoint) " + describe(outcome));
     lines += "\n";
     if (H5Adelete(run.get(), kName) < 0) fail(path_, std::string("attribute /run ") + kName);
   }

@@ -6,6 +6,7 @@
 // and the run says so.
 
 #include "cli_runner.hpp"
+#include "hdf5_dataset.hpp"
 #include "scratch_directory.hpp"
 #include "solvers/hdf5_file.hpp"
 
@@ -22,6 +23,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <sstream>
@@ -33,6 +35,7 @@ using Catch::Matchers::Contains;
 using delassus::Hdf5ErrorSilence;
 using delassus::Hdf5Handle;
 using delassus::testing::CommandResult;
+using delassus::testing::read_string_attribute;
 using delassus::testing::run_cli;
 using delassus::testing::scratch_directory;
 namespace fs = std::filesystem;
@@ -183,6 +186,26 @@ void replace_dataset(const std::string& path, const std::string& name,
   REQUIRE(dataset);
   REQUIRE(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                    values.data()) >= 0);
+}
+
+// Replaces the attribute `name` of the object `object` of `path` by a variable-length string
+// holding `text`: a string type our writers never make.
+void replace_with_variable_length_string(const std::string& path, const std::string& object,
+                                         const std::string& name, const std::string& text) {
+  const Hdf5Handle file =
+      delassus::hdf5_file_handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+  REQUIRE(file);
+  if (H5Aexists_by_name(file.get(), object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
+    REQUIRE(H5Adelete_by_name(file.get(), object.c_str(), name.c_str(), H5P_DEFAULT) >= 0);
+  const Hdf5Handle type = delassus::hdf5_datatype_handle(H5Tcopy(H5T_C_S1));
+  REQUIRE(H5Tset_size(type.get(), H5T_VARIABLE) >= 0);
+  const Hdf5Handle space = delassus::hdf5_dataspace_handle(H5Screate(H5S_SCALAR));
+  const Hdf5Handle attribute(H5Acreate_by_name(file.get(), object.c_str(), name.c_str(), type.get(),
+                                               space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                             H5Aclose);
+  REQUIRE(attribute);
+  const char* value = text.c_str();
+  REQUIRE(H5Awrite(attribute.get(), type.get(), &value) >= 0);
 }
 
 }  // namespace
@@ -396,6 +419,12 @@ TEST_CASE("malformed checkpoints are refused with the file named", "[checkpoint]
     replace_dataset(file, "/checkpoint/bodies/angles", angles);
     refused(file, "/checkpoint/bodies/angles has a non-finite value (entry 3)");
   }
+  SECTION("its format not a fixed-length string") {
+    const std::string file = (directory / "format.h5").string();
+    fs::copy_file(good, file);
+    replace_with_variable_length_string(file, "/checkpoint", "format", "delassus checkpoint 1");
+    refused(file, "attribute format is not a fixed-length string");
+  }
   SECTION("another scene's") {
     const CommandResult run = run_cli("run -scene drop -steps 12 -restart " + good);
     CHECK(run.status == 1);
@@ -440,6 +469,19 @@ TEST_CASE("a restart with -restart_other_solver may change -cs_*, says so and re
   const std::string output = (directory / "continued.h5").string();
   const std::string never = (directory / "never.h5").string();  // refused runs' -output
   const std::string run = "run -scene column -steps 12 -restart " + good + " -output ";
+  // The restart of "a solver option changed", checkpointed at its last step, 12; then a second
+  // restart from that checkpoint to step 18 with -cs_tol 1e-7, writing `second_output`.
+  const auto restart_twice = [&](const std::string& checkpoint, const std::string& second_output,
+                                 const std::function<void()>& between) {
+    const CommandResult first = run_cli(run + output + " -restart_other_solver -cs_tol 1e-6 " +
+                                        "-checkpoint_every 6 -checkpoint " + checkpoint);
+    INFO(first.output);
+    REQUIRE(first.status == 0);
+    REQUIRE(checkpoint_step(checkpoint) == 12);
+    between();
+    return run_cli("run -scene column -steps 18 -restart " + checkpoint + " -output " +
+                   second_output + " -restart_other_solver -cs_tol 1e-7");
+  };
   SECTION("a solver option changed") {
     const CommandResult restarted = run_cli(run + output + " -restart_other_solver -cs_tol 1e-6");
     INFO(restarted.output);
@@ -448,16 +490,33 @@ TEST_CASE("a restart with -restart_other_solver may change -cs_*, says so and re
     CHECK_THAT(restarted.output,
                Contains("with another contact solver (-restart_other_solver): " + change +
                         "; from step 7 on the run is not the uninterrupted one"));
-    const Hdf5Handle file =
-        delassus::hdf5_file_handle(H5Fopen(output.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-    REQUIRE(file);
-    const Hdf5Handle attribute(
-        H5Aopen_by_name(file.get(), "/run", "solver_changes", H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    REQUIRE(attribute);
-    const Hdf5Handle type(H5Aget_type(attribute.get()), H5Tclose);
-    std::string text(H5Tget_size(type.get()), '\0');
-    REQUIRE(H5Aread(attribute.get(), type.get(), text.data()) >= 0);
-    CHECK(std::string(text.c_str()) == "from step 7: " + change);
+    CHECK(read_string_attribute(output, "/run", "solver_changes") == "from step 7: " + change);
+  }
+  SECTION("a second restart adds its line to the first's") {
+    const std::string again = (directory / "again.h5").string();
+    const CommandResult restarted =
+        restart_twice((directory / "second.checkpoint.h5").string(), again, [] {});
+    INFO(restarted.output);
+    REQUIRE(restarted.status == 0);
+    CHECK_THAT(restarted.output, Contains("-cs_tol '1e-7' (checkpoint: '1e-6'); from step 13 on"));
+    CHECK(read_string_attribute(again, "/run", "solver_changes") ==
+          "from step 7: -cs_tol '1e-6' (checkpoint: not given)\n"
+          "from step 13: -cs_tol '1e-7' (checkpoint: '1e-6')");
+  }
+  SECTION("a checkpoint whose copied output holds a foreign solver_changes is refused") {
+    const std::string checkpoint = (directory / "first.checkpoint.h5").string();
+    const CommandResult refused = restart_twice(checkpoint, never, [&] {
+      replace_with_variable_length_string(checkpoint, "/output/run", "solver_changes",
+                                          "from step 7: -cs_tol '1e-6'");
+    });
+    INFO(refused.output);
+    CHECK(refused.status == 1);
+    CHECK_THAT(refused.output,
+               Contains("cannot write run output '" + never +
+                        "': attribute /run solver_changes (from the checkpoint) is not a "
+                        "fixed-length string"));
+    CHECK_FALSE(fs::exists(never));
+    CHECK(temporaries_in(directory) == 0);
   }
   SECTION("a failing step names the last checkpoint; the run goes on from it") {
     // Three NSGS sweeps solve the chain until its impact, at step 3.
