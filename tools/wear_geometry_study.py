@@ -44,6 +44,8 @@ from wear_run_file import damage_at, run_text, scene_series, wear_phases
 GEOMETRY_PAIRS = ((2, 1), (1, 3), (2, 3))
 GEOMETRY_NAMES = {1: "G1 mixed", 2: "G2 short", 3: "G3 long"}  # legends and table rows
 
+MU_GAP = 0.05  # checks 5a and 5b: how near mu must come to a q/p
+
 SCALED = ["-wear_length", "20", "-wear_height", "10", "-steps", "1500"]  # override after --  # P stays 10 MPa: F = P L t
 
 
@@ -137,17 +139,18 @@ def check(series):
         tail = s["third_body_qp"][3 * n // 4:]
         ends.append(abs(np.nanmean(s["friction"][3 * n // 4:]) - np.nanmean(tail))
                     if np.any(np.isfinite(tail)) else np.inf)
-    checks.append((f"5a. mu within 0.05 of the first-body q/p over the first tenth "
-                   f"(differences {', '.join(f'{d:.3f}' for d in starts)})", max(starts) < 0.05))
-    checks.append((f"5b. mu within 0.05 of the third-body q/p over the last quarter "
-                   f"(differences {', '.join(f'{d:.3f}' for d in ends)})", max(ends) < 0.05))
+    checks.append((f"5a. mu within {MU_GAP} of the first-body q/p over the first tenth "
+                   f"(differences {', '.join(f'{d:.3f}' for d in starts)})", max(starts) < MU_GAP))
+    checks.append((f"5b. mu within {MU_GAP} of the third-body q/p over the last quarter "
+                   f"(differences {', '.join(f'{d:.3f}' for d in ends)})", max(ends) < MU_GAP))
     print()
     for text, ok in checks:
         print(("holds     " if ok else "DOES NOT  ") + text)
     return {g: {"damage": s["damage"][-1], "mm": s["damage_matrix"][-1],
                 "mi": s["damage_interface"][-1], "ii": s["damage_inclusion"][-1],
-                "mu": np.nanmean(s["friction"][3 * len(s["friction"]) // 4:])}
-            for g, s in series.items()}
+                "mu": np.nanmean(s["friction"][3 * len(s["friction"]) // 4:]),
+                "plateau": levels_off(s["damage"]), "mu_start_gap": start, "mu_end_gap": end}
+            for (g, s), start, end in zip(series.items(), starts, ends)}
 
 
 def paired_statistics(values):
@@ -207,6 +210,19 @@ def check_ensemble(finals):
     spread = (max(means) - min(means)) / np.mean(means)
     print(("holds     " if spread < 0.2 else "DOES NOT  ") +
           f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
+    runs = [finals[s][g] for s in seeds for g in (1, 2, 3)]
+    for name, holds in (
+            ("2. plateau (last-quarter growth < 1/4 of the first half's)",
+             [r["plateau"] for r in runs]),
+            (f"5a. mu within {MU_GAP} of the first-body q/p over the first tenth",
+             [r["mu_start_gap"] < MU_GAP for r in runs]),
+            (f"5b. mu within {MU_GAP} of the third-body q/p over the last quarter",
+             [r["mu_end_gap"] < MU_GAP for r in runs])):
+        print(("holds     " if all(holds) else "DOES NOT  ") +
+              f"{name}: {sum(holds)} of {len(holds)} runs")
+    for key, part in (("mu_start_gap", "5a"), ("mu_end_gap", "5b")):
+        gaps = np.array([r[key] for r in runs])
+        print(f"          {part} differences: median {np.median(gaps):.3f}, largest {gaps.max():.3f}")
 
 
 def print_damage_at_times(series_by_seed, times):
