@@ -334,6 +334,31 @@ def where_sliding_is_taken(path, bands=10):
     return middle, verdict, (k, carried[k], carried[k + 1])
 
 
+def sliding_by_interval(path, bands=10):
+    """When a run starts to tear: between consecutive snapshots, the mean distance the sample's
+    discs at mid-height (tenths 4 and 5 of the height at t = 0) moved in x over the lower body's
+    sliding then. Returns [(time at the interval's end, fraction)]: 0 while the sliding is taken
+    at the friction surface, near 1 once the lower body carries the sample's lower half along,
+    above 1 when the band lurches further than the lower body (released shear, a collapse)."""
+    with h5py.File(path) as f:
+        names = sorted(f["snapshots"])
+        snapshots = [f["snapshots"][n] for n in names]
+        phases = snapshots[0]["contactor_phases"][:]
+        phase = wear_phases(f)
+        lower = snapshots[0]["contactor_bodies"][:][phases == phase["lower_body"]][0]
+        sample = np.isin(phases, [phase["matrix"], phase["inclusion"]])
+        band = band_of(snapshots[0]["contactor_centres"][sample, 1], bands)
+        middle = (band == bands // 2 - 1) | (band == bands // 2)
+        fractions = []
+        for before, after in zip(snapshots, snapshots[1:]):
+            sliding = after["positions"][lower, 0] - before["positions"][lower, 0]
+            moved = (after["contactor_centres"][sample, 0] -
+                     before["contactor_centres"][sample, 0])[middle]
+            fractions.append((float(after.attrs["time"]),
+                              float(np.mean(moved) / sliding) if sliding != 0 else float("nan")))
+        return fractions
+
+
 def report_sliding(paths_by_geometry, bands=10):
     """Prints where each run takes the sliding and check 0; returns whether all are at the surface."""
     print("\nwhere the sliding is taken (carried fraction at mid-height; steepest drop between tenths):")
@@ -342,7 +367,8 @@ def report_sliding(paths_by_geometry, bands=10):
         middle, verdict, (k, below, above) = where_sliding_is_taken(path, bands)
         verdicts.append(verdict)
         print(f"  G{g}: {middle:.2f}, {verdict}; steepest between tenths {k} and {k + 1} "
-              f"({below:.2f} -> {above:.2f})")
+              f"({below:.2f} -> {above:.2f}); by snapshot interval " +
+              ", ".join(f"{f:.2f} to {t:g} us" for t, f in sliding_by_interval(path, bands)))
     at_surface = all(v == "at the friction surface" for v in verdicts)
     print(("holds     " if at_surface else "DOES NOT  ") +
           "0. the sliding is taken at the friction surface (carried fraction at mid-height "
