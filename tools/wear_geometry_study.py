@@ -354,7 +354,7 @@ def sliding_by_interval(path, bands=10):
             sliding = after["positions"][lower, 0] - before["positions"][lower, 0]
             moved = (after["contactor_centres"][sample, 0] -
                      before["contactor_centres"][sample, 0])[middle]
-            fractions.append((float(after.attrs["time"]),
+            fractions.append((float(after.attrs.get("time", np.nan)),
                               float(np.mean(moved) / sliding) if sliding != 0 else float("nan")))
         return fractions
 
