@@ -121,8 +121,9 @@ def check(series):
               f"{s['third_body_thickness'][-1]:.4f}        {slip_end:.4f}")
     checks = []
     checks.append(("1. damage G2 < G1 < G3 at the end", final[2] < final[1] < final[3]))
-    plateau = all(levels_off(s["damage"]) for s in series.values())
-    checks.append(("2. plateau: last-quarter growth < 1/4 of the first half's, every geometry", plateau))
+    plateaus = {g: levels_off(s["damage"]) for g, s in series.items()}
+    checks.append(("2. plateau: last-quarter growth < 1/4 of the first half's, every geometry",
+                   all(plateaus.values())))
     least = all(s["damage_inclusion"][-1] < min(s["damage_matrix"][-1], s["damage_interface"][-1])
                 for s in series.values())
     most = all(s["damage_matrix"][-1] >= s["damage_interface"][-1] for s in series.values())
@@ -149,7 +150,7 @@ def check(series):
     return {g: {"damage": s["damage"][-1], "mm": s["damage_matrix"][-1],
                 "mi": s["damage_interface"][-1], "ii": s["damage_inclusion"][-1],
                 "mu": np.nanmean(s["friction"][3 * len(s["friction"]) // 4:]),
-                "plateau": levels_off(s["damage"]), "mu_start_gap": start, "mu_end_gap": end}
+                "plateau": plateaus[g], "mu_start_gap": start, "mu_end_gap": end}
             for (g, s), start, end in zip(series.items(), starts, ends)}
 
 
@@ -288,33 +289,44 @@ def print_damage_shares(series_by_seed):
             for k in CLASSES[:2]))
 
 
-@functools.lru_cache(maxsize=None)  # read once: check 0 and both height tables use it
+@functools.lru_cache(maxsize=None)  # read once: check 0, its intervals and both height tables use it
 def end_state(path):
     """The sample discs of a run file: inclusion (1) or matrix (0), height at t = 0 and at the end
     (um; y = 0 is the floor, the tops of the lower body's discs), 1 - beta_i at
     the end (eq. 7), and how far each was carried in x, as a fraction of the lower body's sliding
-    (0: stayed under the upper body, whose x is fixed; 1: moved with the lower body)."""
+    (0: stayed under the upper body, whose x is fixed; 1: moved with the lower body). Also, per
+    snapshot, the time, the lower body's x and the discs' x, for the carried fraction between
+    snapshots."""
     with h5py.File(path) as f:
-        names = sorted(f["snapshots"])
-        first, last = f["snapshots"][names[0]], f["snapshots"][names[-1]]
+        snapshots = [f["snapshots"][n] for n in sorted(f["snapshots"])]
+        first, last = snapshots[0], snapshots[-1]
         phases = first["contactor_phases"][:]
         bodies = first["contactor_bodies"][:]
         phase = wear_phases(f)
         lower = bodies[phases == phase["lower_body"]][0]
-        sliding = last["positions"][lower, 0] - first["positions"][lower, 0]
         sample = np.isin(phases, [phase["matrix"], phase["inclusion"]])
-        carried = (last["contactor_centres"][sample, 0] - first["contactor_centres"][sample, 0])
+        lower_x = np.array([s["positions"][lower, 0] for s in snapshots])
+        sample_x = np.array([s["contactor_centres"][sample, 0] for s in snapshots])
+        sliding = lower_x[-1] - lower_x[0]
+        carried = sample_x[-1] - sample_x[0]
         return {"inclusion": (phases[sample] == phase["inclusion"]).astype(int),
                 "height": first["contactor_centres"][sample, 1],
                 "final_height": last["contactor_centres"][sample, 1],
                 "lost": 1.0 - last["contactor_adhesion"][sample],
-                "carried": carried / sliding if sliding != 0 else np.full(sample.sum(), np.nan)}
+                "carried": carried / sliding if sliding != 0 else np.full(sample.sum(), np.nan),
+                "times": np.array([float(s.attrs.get("time", np.nan)) for s in snapshots]),
+                "lower_x": lower_x, "x": sample_x}
 
 
 def band_of(height, bands):
     """Band 0 .. bands - 1 of each disc by its height at t = 0 in the sample's height range."""
     low, high = height.min(), height.max()
     return np.minimum(((height - low) / (high - low) * bands).astype(int), bands - 1)
+
+
+def mid_height(band, bands):
+    """The discs of the two middle bands (tenths 4 and 5 of ten): where check 0 reads the sliding."""
+    return (band == bands // 2 - 1) | (band == bands // 2)
 
 
 def where_sliding_is_taken(path, bands=10):
@@ -327,7 +339,7 @@ def where_sliding_is_taken(path, bands=10):
     discs = end_state(path)
     band = band_of(discs["height"], bands)
     carried = np.array([np.mean(discs["carried"][band == k]) for k in range(bands)])
-    middle = float(np.mean(discs["carried"][(band == bands // 2 - 1) | (band == bands // 2)]))
+    middle = float(np.mean(discs["carried"][mid_height(band, bands)]))
     verdict = ("at the friction surface" if middle < 1 / 3 else
                "under the upper body" if middle > 2 / 3 else "through the sample")
     k = int(np.argmax(carried[:-1] - carried[1:]))
@@ -340,23 +352,12 @@ def sliding_by_interval(path, bands=10):
     sliding then. Returns [(time at the interval's end, fraction)]: 0 while the sliding is taken
     at the friction surface, near 1 once the lower body carries the sample's lower half along,
     above 1 when the band lurches further than the lower body (released shear, a collapse)."""
-    with h5py.File(path) as f:
-        names = sorted(f["snapshots"])
-        snapshots = [f["snapshots"][n] for n in names]
-        phases = snapshots[0]["contactor_phases"][:]
-        phase = wear_phases(f)
-        lower = snapshots[0]["contactor_bodies"][:][phases == phase["lower_body"]][0]
-        sample = np.isin(phases, [phase["matrix"], phase["inclusion"]])
-        band = band_of(snapshots[0]["contactor_centres"][sample, 1], bands)
-        middle = (band == bands // 2 - 1) | (band == bands // 2)
-        fractions = []
-        for before, after in zip(snapshots, snapshots[1:]):
-            sliding = after["positions"][lower, 0] - before["positions"][lower, 0]
-            moved = (after["contactor_centres"][sample, 0] -
-                     before["contactor_centres"][sample, 0])[middle]
-            fractions.append((float(after.attrs.get("time", np.nan)),
-                              float(np.mean(moved) / sliding) if sliding != 0 else float("nan")))
-        return fractions
+    discs = end_state(path)
+    middle = mid_height(band_of(discs["height"], bands), bands)
+    sliding = np.diff(discs["lower_x"])
+    moved = np.diff(discs["x"][:, middle], axis=0).mean(axis=1)
+    return [(float(t), float(m / d) if d != 0 else float("nan"))
+            for t, m, d in zip(discs["times"][1:], moved, sliding)]
 
 
 def report_sliding(paths_by_geometry, bands=10):
