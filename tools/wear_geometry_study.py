@@ -17,6 +17,8 @@ a check that the run is the paper's kind of wear at all:
     tools/wear_geometry_study.py [--delassus build/delassus] [--out DIR] [-- extra run options]
     tools/wear_geometry_study.py --print-commands [...]   # the runs, to start them in parallel
     tools/wear_geometry_study.py --reuse [...]            # then the checks on their files
+    tools/wear_geometry_study.py --checkpoint-every N [...]  # each run checkpoints every N steps;
+                                                          # --reuse reads those of runs going on
     tools/wear_geometry_study.py --seeds 1,2,3 [...]      # an ensemble: each geometry per seed
     tools/wear_geometry_study.py --figure F.png [...]     # also damage(t) per seed (Fig. 8)
     tools/wear_geometry_study.py --times 40,70 [...]      # also the damage and ranking then
@@ -35,10 +37,9 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 
-from wear_run_file import damage_at, run_text, scene_series, wear_phases
+from wear_run_file import CHECKPOINT_SUFFIXES, damage_at, open_run, run_text, scene_series, wear_phases
 
 # The paired differences reported, as (a, b) for damage(Gb) - damage(Ga): G1 - G2, G3 - G1, G3 - G2.
 GEOMETRY_PAIRS = ((2, 1), (1, 3), (2, 3))
@@ -64,9 +65,14 @@ def paper_run_command(delassus, options_name, extra, seed, output):
         extra + seeded + ["-output", output]
 
 
-def command_of(delassus, geometry, out, extra, seed=None):
-    return paper_run_command(delassus, f"fig08-11-geometry-{geometry}", extra, seed,
-                             output_of(out, geometry, seed))
+def command_of(delassus, geometry, out, extra, seed=None, checkpoint_every=0):
+    """The run of one geometry; with `checkpoint_every` it writes the checkpoint that open_run
+    reads while it goes on (RUN.checkpoint.h5 beside RUN.h5)."""
+    output = output_of(out, geometry, seed)
+    if checkpoint_every:
+        extra = extra + ["-checkpoint", output[:-len(".h5")] + CHECKPOINT_SUFFIXES[0],
+                         "-checkpoint_every", str(checkpoint_every)]
+    return paper_run_command(delassus, f"fig08-11-geometry-{geometry}", extra, seed, output)
 
 
 def damage_growth(damage):
@@ -81,11 +87,11 @@ def levels_off(damage):
     return last_quarter < 0.25 * first_half
 
 
-def run(delassus, geometry, out, extra, reuse=False, seed=None):
+def run(delassus, geometry, out, extra, reuse=False, seed=None, checkpoint_every=0):
     path = output_of(out, geometry, seed)
-    if reuse:  # the runs were made before (e.g. in parallel, with the same options)
+    if reuse:  # the runs were made before (e.g. in parallel, with the same options), or go on
         return scene_series(path)
-    command = command_of(delassus, geometry, out, extra, seed)
+    command = command_of(delassus, geometry, out, extra, seed, checkpoint_every)
     print("$", " ".join(command), flush=True)
     done = subprocess.run(command, capture_output=True, text=True)
     summary = [line for line in done.stdout.splitlines() if not line.startswith("  step")]
@@ -297,7 +303,7 @@ def end_state(path):
     (0: stayed under the upper body, whose x is fixed; 1: moved with the lower body). Also, per
     snapshot, the time, the lower body's x and the discs' x, for the carried fraction between
     snapshots."""
-    with h5py.File(path) as f:
+    with open_run(path) as f:
         snapshots = [f["snapshots"][n] for n in sorted(f["snapshots"])]
         first, last = snapshots[0], snapshots[-1]
         phases = first["contactor_phases"][:]
@@ -459,7 +465,7 @@ def shared_options(path):
     """The options a run file's /run command holds, less those that differ between the runs of a
     study (file names, seed, geometry, restarts) or along one (-steps: a restarted run keeps
     the command of its first piece)."""
-    with h5py.File(path) as f:
+    with open_run(path) as f:
         words = run_text(f, "command").split()
     own = {"-output", "-wear_seed", "-wear_geometry", "-restart", "-checkpoint",
            "-checkpoint_every", "-wear_figures", "-steps"}
@@ -509,7 +515,11 @@ def main():
     parser.add_argument("--delassus", default="build/delassus")
     parser.add_argument("--out", default="wear-study")
     parser.add_argument("--reuse", action="store_true",
-                        help="read DIR/geometry-G.h5 of earlier runs instead of running")
+                        help="read DIR/geometry-G.h5 of earlier runs instead of running (or, "
+                             "where that is missing, the output so far in its checkpoint "
+                             "DIR/geometry-G.checkpoint.h5 or -interrupted.checkpoint.h5)")
+    parser.add_argument("--checkpoint-every", type=int, default=0, metavar="N",
+                        help="each run writes DIR/geometry-G.checkpoint.h5 every N steps")
     parser.add_argument("--print-commands", action="store_true",
                         help="print the three run commands (to run them in parallel) and stop")
     parser.add_argument("--seeds", default="",
@@ -529,19 +539,22 @@ def main():
         times = [float(t) for t in args.times.split(",") if t]
     except ValueError:
         parser.error(f"--times {args.times}: must be comma-separated numbers (us)")
+    if args.checkpoint_every < 0:
+        parser.error(f"--checkpoint-every {args.checkpoint_every}: must be >= 0 (0: none)")
     os.makedirs(args.out, exist_ok=True)
     seeds = [int(s) for s in args.seeds.split(",") if s] or [None]
     if args.print_commands:
         for seed in seeds:
             for g in (1, 2, 3):
-                print(" ".join(command_of(args.delassus, g, args.out, args.extra, seed)))
+                print(" ".join(command_of(args.delassus, g, args.out, args.extra, seed,
+                                          args.checkpoint_every)))
         return
     finals, at_surface, series_by_seed = {}, {}, {}
     for seed in seeds:
         if seed is not None:
             print(f"\n=== seed {seed}")
-        series = {g: run(args.delassus, g, args.out, args.extra, args.reuse, seed)
-                  for g in (1, 2, 3)}
+        series = {g: run(args.delassus, g, args.out, args.extra, args.reuse, seed,
+                         args.checkpoint_every) for g in (1, 2, 3)}
         series_by_seed[seed] = series
         finals[seed] = check(series)
         at_surface[seed] = report_sliding({g: output_of(args.out, g, seed) for g in (1, 2, 3)})
