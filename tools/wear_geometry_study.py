@@ -302,10 +302,18 @@ def end_state(path):
     the end (eq. 7), and how far each was carried in x, as a fraction of the lower body's sliding
     (0: stayed under the upper body, whose x is fixed; 1: moved with the lower body). Also, per
     snapshot, the time, the lower body's x and the discs' x, for the carried fraction between
-    snapshots."""
+    snapshots. A checkpoint's end is its last snapshot (said on stderr when the time series go
+    further)."""
     with open_run(path) as f:
         snapshots = [f["snapshots"][n] for n in sorted(f["snapshots"])]
         first, last = snapshots[0], snapshots[-1]
+        if "contactor_adhesion" not in last:
+            raise SystemExit(f"{path}: no snapshot with beta_i yet (only t = 0): the checks on "
+                             "the discs need one")
+        last_time, series_end = float(last.attrs["time"]), float(f["scene"]["time"][-1])
+        if series_end - last_time > 1e-9 * max(1.0, series_end):
+            print(f"{path}: the discs are read at the last snapshot, t = {last_time:g} us "
+                  f"(the time series go on to {series_end:g} us)", file=sys.stderr)
         phases = first["contactor_phases"][:]
         bodies = first["contactor_bodies"][:]
         phase = wear_phases(f)
