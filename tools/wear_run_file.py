@@ -27,13 +27,15 @@ CHECKPOINT_SUFFIXES = (".checkpoint.h5", "-interrupted.checkpoint.h5")
 _reported_checkpoints = set()
 
 
+def checkpoint_names(path):
+    """Where the checkpoint of the run writing `path` is looked for, in order."""
+    stem = path[:-len(".h5")] if path.endswith(".h5") else path
+    return [stem + suffix for suffix in CHECKPOINT_SUFFIXES]
+
+
 def checkpoint_of(path):
     """The checkpoint standing in for the missing run file `path`, or None."""
-    stem = path[:-len(".h5")] if path.endswith(".h5") else path
-    for suffix in CHECKPOINT_SUFFIXES:
-        if os.path.exists(stem + suffix):
-            return stem + suffix
-    return None
+    return next((name for name in checkpoint_names(path) if os.path.exists(name)), None)
 
 
 @contextlib.contextmanager
@@ -47,7 +49,7 @@ def open_run(path):
         return
     checkpoint = checkpoint_of(path)
     if checkpoint is None:
-        tried = ", ".join(os.path.basename(path[:-3]) + s for s in CHECKPOINT_SUFFIXES)
+        tried = ", ".join(os.path.basename(name) for name in checkpoint_names(path))
         raise SystemExit(f"{path}: no such run file, nor a checkpoint beside it ({tried})")
     with h5py.File(checkpoint, "r") as f:
         if "checkpoint" not in f or "output" not in f:
