@@ -39,7 +39,8 @@ import sys
 
 import numpy as np
 
-from wear_run_file import CHECKPOINT_SUFFIXES, damage_at, open_run, run_text, scene_series, wear_phases
+from wear_run_file import (checkpoint_names, damage_at, open_run, run_text, scene_series,
+                           wear_phases)
 
 # The paired differences reported, as (a, b) for damage(Gb) - damage(Ga): G1 - G2, G3 - G1, G3 - G2.
 GEOMETRY_PAIRS = ((2, 1), (1, 3), (2, 3))
@@ -70,7 +71,7 @@ def command_of(delassus, geometry, out, extra, seed=None, checkpoint_every=0):
     reads while it goes on (RUN.checkpoint.h5 beside RUN.h5)."""
     output = output_of(out, geometry, seed)
     if checkpoint_every:
-        extra = extra + ["-checkpoint", output[:-len(".h5")] + CHECKPOINT_SUFFIXES[0],
+        extra = extra + ["-checkpoint", checkpoint_names(output)[0],
                          "-checkpoint_every", str(checkpoint_every)]
     return paper_run_command(delassus, f"fig08-11-geometry-{geometry}", extra, seed, output)
 
