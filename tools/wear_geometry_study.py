@@ -165,7 +165,9 @@ def paired_statistics(values):
     """Of per-run differences: mean, standard error, how many are positive, and the verdict."""
     values = np.asarray(values)
     n = len(values)
-    error = values.std(ddof=1) / np.sqrt(n) if n > 1 else float("inf")
+    if n < 2:  # one difference has no spread to judge it by: say so rather than print "+- inf"
+        return values.mean(), float("nan"), int((values > 0).sum()), "one run, no standard error"
+    error = values.std(ddof=1) / np.sqrt(n)
     verdict = "significant" if abs(values.mean()) > 2 * error else "within 2 standard errors"
     return values.mean(), error, int((values > 0).sum()), verdict
 
@@ -173,7 +175,8 @@ def paired_statistics(values):
 def paired_difference(values):
     """'mean +- standard error (k of n positive; verdict)' of per-seed differences."""
     mean, error, positive, verdict = paired_statistics(values)
-    return f"{mean:+.4f} +- {error:.4f} ({positive} of {len(values)} positive; {verdict})"
+    spread = f" +- {error:.4f}" if np.isfinite(error) else ""
+    return f"{mean:+.4f}{spread} ({positive} of {len(values)} positive; {verdict})"
 
 
 def print_geometry_differences(finals, seeds):
