@@ -189,17 +189,22 @@ def print_geometry_differences(finals, seeds):
 def check_ensemble(finals):
     """finals: {seed: {geometry: {quantity: value}}}. Mean, standard deviation, ranking per seed."""
     seeds = sorted(finals)
-    print(f"\nensemble of {len(seeds)} depositions (seeds {', '.join(map(str, seeds))}): "
-          "mean +- standard deviation at the end")
-    print("geometry  damage           mm               mi               ii               mu(last qtr)")
+    several = len(seeds) > 1  # one deposition has values, not a mean and a spread
+    listed = ", ".join(map(str, seeds))
+    print(f"\nensemble of {len(seeds)} depositions (seeds {listed}): mean +- standard deviation "
+          "at the end" if several else f"\none deposition (seed {listed}): values at the end")
+    width = 17 if several else 8
+    print("geometry  " + "".join(f"{q:{width}s}" for q in ("damage", "mm", "mi", "ii"))
+          + "mu(last qtr)")
     stats = {}
     for g in (1, 2, 3):
         row = {}
         for q in ("damage", "mm", "mi", "ii", "mu"):
             values = np.array([finals[s][g][q] for s in seeds])
-            row[q] = (values.mean(), values.std(ddof=1) if len(values) > 1 else 0.0)
+            row[q] = (values.mean(), values.std(ddof=1) if several else 0.0)
         stats[g] = row
-        print(f"G{g}        " + "  ".join(f"{row[q][0]:.4f} +- {row[q][1]:.4f}"
+        print(f"G{g}        " + "  ".join(f"{row[q][0]:.4f}" + (f" +- {row[q][1]:.4f}" if several
+                                                               else "")
                                           for q in ("damage", "mm", "mi", "ii", "mu")))
     ranked = sum(finals[s][2]["damage"] < finals[s][1]["damage"] < finals[s][3]["damage"]
                  for s in seeds)
