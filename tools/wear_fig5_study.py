@@ -78,10 +78,13 @@ def main():
             print(f"{s:4d}  {m:14s}  {damage[-1]:.4f}  {first_half:16.4f}  {last_quarter:16.4f}"
                   f"  {middle:.2f} ({verdict})")
         ordered += final[(MODELS[0], s)] < final[(MODELS[1], s)] < final[(MODELS[2], s)]
-    print("\nmean +- standard deviation of the final damage:")
+    several = len(seeds) > 1  # one deposition has values, not a mean and a spread
+    print("\nmean +- standard deviation of the final damage:" if several else
+          "\nthe final damage (one deposition):")
     for m in MODELS:
         values = np.array([final[(m, s)] for s in seeds])
-        print(f"  {m:14s}  {values.mean():.4f} +- {values.std(ddof=1) if len(seeds) > 1 else 0:.4f}")
+        spread = f" +- {values.std(ddof=1):.4f}" if several else ""
+        print(f"  {m:14s}  {values.mean():.4f}{spread}")
     print("differences paired by deposition: mean +- standard error (positive in how many seeds)")
     for a, b in ((0, 1), (1, 2), (0, 2)):
         paired = [final[(MODELS[b], s)] - final[(MODELS[a], s)] for s in seeds]
