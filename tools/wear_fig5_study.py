@@ -22,10 +22,8 @@ import os
 import subprocess
 import sys
 
-import numpy as np
-
-from wear_geometry_study import (damage_growth, levels_off, paired_difference, paper_run_command,
-                                 where_sliding_is_taken)
+from wear_geometry_study import (damage_growth, levels_off, mean_and_spread, paired_difference,
+                                 paper_run_command, where_sliding_is_taken)
 from wear_run_file import scene_series
 
 MODELS = ("homogeneous-1", "homogeneous-2", "heterogeneous")  # the paper's order of damage
@@ -82,9 +80,7 @@ def main():
     print("\nmean +- standard deviation of the final damage:" if several else
           "\nthe final damage (one deposition):")
     for m in MODELS:
-        values = np.array([final[(m, s)] for s in seeds])
-        spread = f" +- {values.std(ddof=1):.4f}" if several else ""
-        print(f"  {m:14s}  {values.mean():.4f}{spread}")
+        print(f"  {m:14s}  " + mean_and_spread([final[(m, s)] for s in seeds]))
     print("differences paired by deposition: mean +- standard error (positive in how many seeds)")
     for a, b in ((0, 1), (1, 2), (0, 2)):
         paired = [final[(MODELS[b], s)] - final[(MODELS[a], s)] for s in seeds]

@@ -186,6 +186,14 @@ def print_geometry_differences(finals, seeds):
         print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
 
 
+def mean_and_spread(values):
+    """'mean +- standard deviation' of several values; one value alone, as it has no spread."""
+    values = np.asarray(values)
+    if len(values) < 2:
+        return f"{values.mean():.4f}"
+    return f"{values.mean():.4f} +- {values.std(ddof=1):.4f}"
+
+
 def check_ensemble(finals):
     """finals: {seed: {geometry: {quantity: value}}}. Mean, standard deviation, ranking per seed."""
     seeds = sorted(finals)
@@ -196,15 +204,8 @@ def check_ensemble(finals):
     width = 17 if several else 8
     print("geometry  " + "".join(f"{q:{width}s}" for q in ("damage", "mm", "mi", "ii"))
           + "mu(last qtr)")
-    stats = {}
     for g in (1, 2, 3):
-        row = {}
-        for q in ("damage", "mm", "mi", "ii", "mu"):
-            values = np.array([finals[s][g][q] for s in seeds])
-            row[q] = (values.mean(), values.std(ddof=1) if several else 0.0)
-        stats[g] = row
-        print(f"G{g}        " + "  ".join(f"{row[q][0]:.4f}" + (f" +- {row[q][1]:.4f}" if several
-                                                               else "")
+        print(f"G{g}        " + "  ".join(mean_and_spread([finals[s][g][q] for s in seeds])
                                           for q in ("damage", "mm", "mi", "ii", "mu")))
     ranked = sum(finals[s][2]["damage"] < finals[s][1]["damage"] < finals[s][3]["damage"]
                  for s in seeds)
@@ -222,7 +223,7 @@ def check_ensemble(finals):
                    for s in seeds for g in (1, 2, 3))
     print(("holds     " if ii_least else "DOES NOT  ") + "3a. inclusion-inclusion least, every run")
     print(("holds     " if mm_most else "DOES NOT  ") + "3b. matrix-matrix most, every run")
-    means = [stats[g]["mu"][0] for g in (1, 2, 3)]
+    means = [np.mean([finals[s][g]["mu"] for s in seeds]) for g in (1, 2, 3)]
     spread = (max(means) - min(means)) / np.mean(means)
     print(("holds     " if spread < 0.2 else "DOES NOT  ") +
           f"4. steady mu (ensemble means) equal within 20 % (spread {spread:.2f})")
