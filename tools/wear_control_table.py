@@ -29,8 +29,8 @@ import os
 
 import numpy as np
 
-from wear_geometry_study import (GEOMETRY_NAMES, output_of, paired_statistics,
-                                 where_sliding_is_taken)
+from wear_geometry_study import (GEOMETRY_NAMES, mean_and_spread, output_of,
+                                 paired_statistics, where_sliding_is_taken)
 from wear_run_file import damage_at, scene_series
 
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
@@ -262,10 +262,11 @@ def main():
         column = {q: np.array([r[q] for r in runs.values()]) for q in QUANTITIES}
         excess = column["damage_matrix"] - column["damage_interface"]
         difference, error, _, _ = paired_statistics(excess)
-        print(f"| {label} | {len(runs)} | {column['damage'].mean():.3f} ± "
-              f"{column['damage'].std(ddof=1):.3f} | {column['damage_matrix'].mean():.3f} | "
+        spread = f" ± {error:.3f}" if np.isfinite(error) else ""  # one run has no spread
+        print(f"| {label} | {len(runs)} | {mean_and_spread(column['damage'], 3, '±')} | "
+              f"{column['damage_matrix'].mean():.3f} | "
               f"{column['damage_interface'].mean():.3f} | {column['damage_inclusion'].mean():.3f} | "
-              f"{difference:+.3f} ± {error:.3f} | {(excess >= 0).sum()} of {len(runs)} | "
+              f"{difference:+.3f}{spread} | {(excess >= 0).sum()} of {len(runs)} | "
               f"{column['third_body'].mean():.1f} |")
 
     print_against_reference(ensembles, {label: {k: r["damage"] for k, r in runs.items()}

@@ -186,12 +186,12 @@ def print_geometry_differences(finals, seeds):
         print(f"damage(G{b}) - damage(G{a}) = " + paired_difference(paired))
 
 
-def mean_and_spread(values):
+def mean_and_spread(values, digits=4, plus_minus="+-"):
     """'mean +- standard deviation' of several values; one value alone, as it has no spread."""
     values = np.asarray(values)
     if len(values) < 2:
-        return f"{values.mean():.4f}"
-    return f"{values.mean():.4f} +- {values.std(ddof=1):.4f}"
+        return f"{values.mean():.{digits}f}"
+    return f"{values.mean():.{digits}f} {plus_minus} {values.std(ddof=1):.{digits}f}"
 
 
 def check_ensemble(finals):
