@@ -392,6 +392,9 @@ class RunRecorder {
         output_ = std::make_unique<RunOutput>(*files_.output, description_, stepper.state());
         output_->snapshot(stepper.state(), 0, stepper.time());
       }
+      // Redirected to a log, stdout is block-buffered while the progress lines (stderr) are
+      // not: without this the "restarted from" line reaches the log after the last step.
+      std::fflush(stdout);
       started_ = last_report_ = last_checkpoint_ = std::chrono::steady_clock::now();
     };
     observer.measured = [this](std::span<const SceneMeasure> measures) {
