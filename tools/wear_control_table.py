@@ -30,7 +30,8 @@ import os
 import numpy as np
 
 from wear_geometry_study import (GEOMETRY_NAMES, mean_and_spread, output_of,
-                                 paired_statistics, where_sliding_is_taken)
+                                 paired_statistics, signed_mean_and_error,
+                                 where_sliding_is_taken)
 from wear_run_file import damage_at, scene_series
 
 QUANTITIES = ("damage", "damage_matrix", "damage_interface", "damage_inclusion", "third_body")
@@ -262,11 +263,11 @@ def main():
         column = {q: np.array([r[q] for r in runs.values()]) for q in QUANTITIES}
         excess = column["damage_matrix"] - column["damage_interface"]
         difference, error, _, _ = paired_statistics(excess)
-        spread = f" ± {error:.3f}" if np.isfinite(error) else ""  # one run has no spread
         print(f"| {label} | {len(runs)} | {mean_and_spread(column['damage'], 3, '±')} | "
               f"{column['damage_matrix'].mean():.3f} | "
               f"{column['damage_interface'].mean():.3f} | {column['damage_inclusion'].mean():.3f} | "
-              f"{difference:+.3f}{spread} | {(excess >= 0).sum()} of {len(runs)} | "
+              f"{signed_mean_and_error(difference, error, 3, '±')} | "
+              f"{(excess >= 0).sum()} of {len(runs)} | "
               f"{column['third_body'].mean():.1f} |")
 
     print_against_reference(ensembles, {label: {k: r["damage"] for k, r in runs.items()}

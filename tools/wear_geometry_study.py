@@ -172,11 +172,17 @@ def paired_statistics(values):
     return values.mean(), error, int((values > 0).sum()), verdict
 
 
+def signed_mean_and_error(mean, error, digits=4, plus_minus="+-"):
+    """'+mean +- error' of paired_statistics; the mean alone when one run gives no error."""
+    spread = f" {plus_minus} {error:.{digits}f}" if np.isfinite(error) else ""
+    return f"{mean:+.{digits}f}{spread}"
+
+
 def paired_difference(values):
     """'mean +- standard error (k of n positive; verdict)' of per-seed differences."""
     mean, error, positive, verdict = paired_statistics(values)
-    spread = f" +- {error:.4f}" if np.isfinite(error) else ""
-    return f"{mean:+.4f}{spread} ({positive} of {len(values)} positive; {verdict})"
+    return (signed_mean_and_error(mean, error) +
+            f" ({positive} of {len(values)} positive; {verdict})")
 
 
 def print_geometry_differences(finals, seeds):
