@@ -60,43 +60,52 @@ add_library(delassus_laws STATIC ${DELASSUS_LAW_SOURCES})
 target_include_directories(delassus_laws PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(delassus_laws PUBLIC Eigen3::Eigen PRIVATE delassus_warnings)
 
-# solvers/: contact problems, files, the common error and the strategies.
-file(GLOB DELASSUS_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/solvers/*.cpp)
-list(FILTER DELASSUS_SOLVER_SOURCES EXCLUDE REGEX ".*/hdf5_probe_main\\.cpp$")
+# solvers/: the contact problem, the common error, the solver object; forms/ (the problem
+# rewritten as an LCP, a box MCP, dense or block-row copies) and strategies/ (one per -cs_type).
+file(GLOB_RECURSE DELASSUS_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/solvers/*.cpp)
 add_library(delassus_solvers STATIC ${DELASSUS_SOLVER_SOURCES})
 target_link_libraries(delassus_solvers
-  PUBLIC delassus_laws PkgConfig::PETSC MPI::MPI_C PkgConfig::HDF5_OPENMPI
-  PRIVATE delassus_warnings)
-# The child that reads a file with libhdf5 alone before we do (solvers/hdf5_probe.hpp): its own
-# small program, found by the path compiled into the library. It links libhdf5 only (PETSc's
-# headers for solvers/error.hpp, not its libraries) and carries no sanitizer or fuzzer
+  PUBLIC delassus_laws PkgConfig::PETSC MPI::MPI_C PRIVATE delassus_warnings)
+
+# assembly/: bodies, contacts, the explicit Delassus matrix and the time stepper.
+file(GLOB DELASSUS_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assembly/*.cpp)
+add_library(delassus_assembly STATIC ${DELASSUS_ASSEMBLY_SOURCES})
+target_link_libraries(delassus_assembly PUBLIC delassus_solvers PRIVATE delassus_warnings)
+
+# problems/files/: fclib and LCP files, HDF5 helpers, atomic writes; needs solvers/ only.
+file(GLOB DELASSUS_FILE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/files/*.cpp)
+list(FILTER DELASSUS_FILE_SOURCES EXCLUDE REGEX ".*/hdf5_probe_main\\.cpp$")
+add_library(delassus_files STATIC ${DELASSUS_FILE_SOURCES})
+target_link_libraries(delassus_files
+  PUBLIC delassus_solvers PkgConfig::HDF5_OPENMPI PRIVATE delassus_warnings)
+# The child that reads a file with libhdf5 alone before we do (problems/files/hdf5_probe.hpp):
+# its own small program, found by the path compiled into the library. It links libhdf5 only
+# (PETSc's headers for solvers/error.hpp, not its libraries) and carries no sanitizer or fuzzer
 # instrumentation: it runs once per file read, and an instrumented start-up cost the fuzzers
 # 30 times their speed; its crashes are what the caller looks for.
-add_executable(delassus_hdf5_probe solvers/hdf5_probe_main.cpp solvers/hdf5_probe.cpp)
+add_executable(delassus_hdf5_probe problems/files/hdf5_probe_main.cpp problems/files/hdf5_probe.cpp)
 set_property(TARGET delassus_hdf5_probe PROPERTY COMPILE_OPTIONS "")
 set_property(TARGET delassus_hdf5_probe PROPERTY LINK_OPTIONS "")
 target_include_directories(delassus_hdf5_probe PRIVATE ${PROJECT_SOURCE_DIR}
   $<TARGET_PROPERTY:PkgConfig::PETSC,INTERFACE_INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:MPI::MPI_C,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(delassus_hdf5_probe PRIVATE PkgConfig::HDF5_OPENMPI delassus_warnings)
-target_compile_definitions(delassus_solvers PRIVATE
+target_compile_definitions(delassus_files PRIVATE
   DELASSUS_HDF5_PROBE_PROGRAM="$<TARGET_FILE:delassus_hdf5_probe>")
-add_dependencies(delassus_solvers delassus_hdf5_probe)
+add_dependencies(delassus_files delassus_hdf5_probe)
 
-# assembly/: bodies, contacts and the explicit Delassus matrix.
-file(GLOB DELASSUS_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assembly/*.cpp)
-add_library(delassus_assembly STATIC ${DELASSUS_ASSEMBLY_SOURCES})
-target_link_libraries(delassus_assembly PUBLIC delassus_solvers PRIVATE delassus_warnings)
-
-# problems/: scenes and commands; they wire the other folders together.
-file(GLOB DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/*.cpp ${PROJECT_SOURCE_DIR}/problems/validation/*.cpp ${PROJECT_SOURCE_DIR}/problems/wear/*.cpp)
+# problems/: options/ (readers of the options database), scenes/, output/ (run files,
+# checkpoints, dumps) and cli/ (the delassus commands); they wire the other folders together.
+file(GLOB_RECURSE DELASSUS_PROBLEM_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/problems/options/*.cpp ${PROJECT_SOURCE_DIR}/problems/scenes/*.cpp
+  ${PROJECT_SOURCE_DIR}/problems/output/*.cpp ${PROJECT_SOURCE_DIR}/problems/cli/*.cpp)
 list(FILTER DELASSUS_PROBLEM_SOURCES EXCLUDE REGEX ".*/delassus_main\\.cpp$")
 add_library(delassus_problems STATIC ${DELASSUS_PROBLEM_SOURCES})
-target_link_libraries(delassus_problems PUBLIC delassus_assembly PRIVATE delassus_warnings)
+target_link_libraries(delassus_problems PUBLIC delassus_assembly delassus_files PRIVATE delassus_warnings)
 # The wear run draws its figures with tools/plot_wear.py (Debian's python3, matplotlib, h5py).
 target_compile_definitions(delassus_problems PRIVATE DELASSUS_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
-add_executable(delassus problems/delassus_main.cpp)
+add_executable(delassus problems/cli/delassus_main.cpp)
 target_link_libraries(delassus PRIVATE delassus_problems delassus_warnings)
 set_target_properties(delassus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

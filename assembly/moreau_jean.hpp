@@ -21,7 +21,7 @@
 // Why here, in assembly/, and not in problems/: the step is the bodies' evolution under
 // contact, the engine every scene shares; it sees the solver only through ContactSolver (type
 // chosen by options, never a strategy by name), so assembly still knows nothing of strategies.
-// Scenes (problems/validation/) set up states and measure.
+// Scenes (problems/scenes/validation/) set up states and measure.
 //
 // Periodic x: positions are never wrapped into [0, L); detection bins x modulo L and each disc
 // pair keeps its image shift (assembly/cell_list.hpp), so a contact across the seam keeps its
@@ -97,9 +97,9 @@ struct StepRecord {
 };
 
 // What a stepper carries from one step to the next that changes the next steps' results, as
-// plain data (problems/checkpoint.hpp writes it to HDF5): the clock, the bodies' configuration,
-// velocities and driving (scenes may change imposed values and kinds between steps), and the
-// persistent contact set (ids, warm-start impulses, ages, bonds) with the next contact id.
+// plain data (problems/output/checkpoint.hpp writes it to HDF5): the clock, the bodies'
+// configuration, velocities and driving (scenes may change imposed values and kinds between steps),
+// and the persistent contact set (ids, warm-start impulses, ages, bonds) with the next contact id.
 // Everything else (the W pattern, frames, laws of a step) is rebuilt by the next step; a
 // restored stepper rebuilds W's pattern at its first step (StepRecord::pattern_reused false).
 struct StepperSnapshot {

@@ -41,8 +41,8 @@
 // must equal parameters.friction (check_friction_coefficient refuses any other value, so a
 // problem whose friction vector disagrees with its law table fails validate()).
 //
-// LCP form (lemke, enum, vi and tao through solvers/contact_lcp.hpp). The law is polyhedral, so
-// it is an LCP exactly, with the spring impulses as extra unknowns. With k = h S β² (C_n, C_t),
+// LCP form (lemke, enum, vi and tao through solvers/forms/contact_lcp.hpp). The law is polyhedral,
+// so it is an LCP exactly, with the spring impulses as extra unknowns. With k = h S β² (C_n, C_t),
 // θh = jump_rate > 0 and x_t = k_t δ_end,t, unknowns z = (s_n, [σ, λ], π, η⁺, η⁻) ≥ 0 and
 //   r = (s_n − π,  s_t − (η⁺ − η⁻)),  s_t = −μ s_n + σ          (s_t = 0, no σ, λ, when μ = 0)
 //   w_sn = u_n,  w_σ = u_t + λ,  w_λ = 2μ s_n − σ                 (Signorini–Coulomb's form on s)

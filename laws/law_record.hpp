@@ -1,6 +1,6 @@
 #pragma once
 // A law as numbers, so that a contact problem can be written to a file and read back with the
-// laws it was solved with (solvers/fclib_file.hpp's /delassus_laws extension, DESIGN.md
+// laws it was solved with (problems/files/fclib_file.hpp's /delassus_laws extension, DESIGN.md
 // "Files"): the law's name() and the values its constructor takes. Values are stored exactly
 // (doubles, in the units of the problem), so a law rebuilt from its record gives the same
 // residuals, local solves and LCP form bit for bit.

@@ -21,10 +21,10 @@
 
 #include "perf/benchmark_families.hpp"
 #include "perf/benchmark_record.hpp"
-#include "problems/options.hpp"
+#include "problems/files/fclib_file.hpp"
+#include "problems/options/options.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <petscsys.h>
 

@@ -3,7 +3,7 @@
 #include "assembly/delassus_assembly.hpp"
 #include "laws/cohesive_contact_law.hpp"
 #include "laws/cohesive_zone_law.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/error.hpp"
 
 #include <cmath>

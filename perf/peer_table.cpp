@@ -24,11 +24,11 @@
 // W, q, μ to its structures is measured apart and reported as siconos_conversion_s).
 
 #include "perf/siconos_peer.hpp"
-#include "problems/options.hpp"
+#include "problems/files/fclib_file.hpp"
+#include "problems/options/options.hpp"
 #include "solvers/common_error.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
-#include "solvers/fclib_file.hpp"
 #include "solvers/vector_values.hpp"
 
 #include <petscsys.h>

@@ -22,7 +22,7 @@
 
 #include "assembly/body_state.hpp"
 #include "assembly/moreau_jean.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 

@@ -23,7 +23,7 @@
 // Every time is the median of `repeats` runs, the modes interleaved.
 
 #include "assembly/moreau_jean.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 #include "solvers/factored_delassus.hpp"

@@ -4,7 +4,7 @@
 // with the Delassus matrix W as a PETSc Mat of block size = dimension, q as a PETSc Vec, a
 // friction coefficient per contact and a law per contact (an index into a small table of law
 // objects, so the table can hold one law per pair of phases). What it holds can be written to an
-// fclib HDF5 file and read back (solvers/fclib_file.hpp).
+// fclib HDF5 file and read back (problems/files/fclib_file.hpp).
 
 #include "laws/interaction_law.hpp"
 #include "solvers/factored_delassus.hpp"

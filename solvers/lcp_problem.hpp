@@ -1,7 +1,7 @@
 #pragma once
 // A linear complementarity problem LCP(M, q): find z ≥ 0 with w = M z + q ≥ 0 and zᵀw = 0.
 // The exact reference form of polyhedral contact laws (2D friction, frictionless contact), and
-// the problem of the Siconos LCP test files (solvers/lcp_file.hpp).
+// the problem of the Siconos LCP test files (problems/files/lcp_file.hpp).
 
 #include "solvers/petsc_handle.hpp"
 

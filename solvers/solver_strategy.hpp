@@ -2,7 +2,7 @@
 // A solver strategy: one way of solving a ContactProblem (NSGS, Newton, SNES VI, …), driven by
 // a ContactSolver that owns the tolerance, the iteration budget, monitoring and the final,
 // independent check of the common error. A strategy is one file: the class and its
-// registration record; solvers/register_strategies.cpp adds one line for it.
+// registration record; solvers/strategies/register_strategies.cpp adds one line for it.
 
 #include "solvers/common_error.hpp"
 #include "solvers/contact_problem.hpp"

@@ -8,7 +8,7 @@
 
 namespace delassus {
 
-// All registered strategies, in registration order (solvers/register_strategies.cpp).
+// All registered strategies, in registration order (solvers/strategies/register_strategies.cpp).
 const std::vector<StrategyRegistration>& registered_strategies();
 
 // A new strategy of that type; throws Error listing the known types if there is none.

@@ -3,7 +3,7 @@
 // the shared set-up of the tests that step a dense packing.
 
 #include "assembly/moreau_jean.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 
 namespace delassus::testing {
 

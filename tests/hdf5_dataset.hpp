@@ -2,7 +2,7 @@
 // Reads a whole dataset of an HDF5 file in tests, converted by HDF5 to the element type asked
 // for, or a fixed-length string attribute; REQUIREs that the file and object open and read.
 
-#include "solvers/hdf5_file.hpp"
+#include "problems/files/hdf5_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
 // The program runs BLAS on one thread unless the environment asks otherwise
-// (problems/blas_threads.hpp): OpenBLAS's own threads made a MUMPS solve 8x slower beside other
+// (problems/cli/blas_threads.hpp): OpenBLAS's own threads made a MUMPS solve 8x slower beside other
 // jobs.
 
-#include "problems/blas_threads.hpp"
+#include "problems/cli/blas_threads.hpp"
 
 #include <dlfcn.h>
 

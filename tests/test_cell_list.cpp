@@ -4,7 +4,7 @@
 
 #include "assembly/cell_list.hpp"
 #include "assembly/contact_set.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/error.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,14 +1,14 @@
-// Checkpoint and restart of `delassus run` (problems/checkpoint.hpp, docs/run.md): a run killed
-// with SIGKILL or stopped by SIGTERM / SIGINT and restarted from its checkpoint writes the same
-// -output datasets, bit for bit, as the run that was never interrupted; malformed checkpoints,
+// Checkpoint and restart of `delassus run` (problems/output/checkpoint.hpp, docs/run.md): a run
+// killed with SIGKILL or stopped by SIGTERM / SIGINT and restarted from its checkpoint writes the
+// same -output datasets, bit for bit, as the run that was never interrupted; malformed checkpoints,
 // a restart with other physics and out-of-range checkpoint options are refused with a message
 // naming the file or the option; -restart_other_solver lets the contact solver's options change
 // and the run says so.
 
 #include "cli_runner.hpp"
 #include "hdf5_dataset.hpp"
+#include "problems/files/hdf5_file.hpp"
 #include "scratch_directory.hpp"
-#include "solvers/hdf5_file.hpp"
 
 #include <catch2/catch.hpp>
 

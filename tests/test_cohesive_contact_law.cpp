@@ -5,8 +5,8 @@
 
 #include "laws/cohesive_contact_law.hpp"
 #include "problem_builders.hpp"
-#include "solvers/contact_lcp.hpp"
 #include "solvers/contact_solver.hpp"
+#include "solvers/forms/contact_lcp.hpp"
 
 #include <catch2/catch.hpp>
 

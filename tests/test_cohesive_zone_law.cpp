@@ -4,8 +4,8 @@
 
 #include "laws/cohesive_zone_law.hpp"
 #include "problem_builders.hpp"
-#include "solvers/contact_lcp.hpp"
 #include "solvers/contact_solver.hpp"
+#include "solvers/forms/contact_lcp.hpp"
 
 #include "law_checks.hpp"
 

@@ -1,16 +1,16 @@
 // The exact LCP form of the 2D cohesive zone law (laws/cohesive_zone_law.hpp, "LCP form") and
-// the slack offset c of solvers/contact_lcp.hpp that carries its predicted jump: law solutions
-// map to LCP solutions and every LCP solution (all of them, by enumeration of the bases of a
-// one-contact LCP) maps back to a law solution, on every branch of the law. The strategies that
-// use the form (lemke, enum, vi, tao) are run on the multi-contact problem of
+// the slack offset c of solvers/forms/contact_lcp.hpp that carries its predicted jump: law
+// solutions map to LCP solutions and every LCP solution (all of them, by enumeration of the bases
+// of a one-contact LCP) maps back to a law solution, on every branch of the law. The strategies
+// that use the form (lemke, enum, vi, tao) are run on the multi-contact problem of
 // tests/test_cohesive_zone_law.cpp.
 
 #include "laws/cohesive_zone_law.hpp"
 #include "problem_builders.hpp"
-#include "solvers/contact_lcp.hpp"
 #include "solvers/contact_solver.hpp"
-#include "solvers/dense_lcp.hpp"
 #include "solvers/error.hpp"
+#include "solvers/forms/contact_lcp.hpp"
+#include "solvers/forms/dense_lcp.hpp"
 
 #include "law_checks.hpp"
 

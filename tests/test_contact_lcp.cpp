@@ -1,7 +1,7 @@
-// Contact problems with polyhedral laws as one LCP (solvers/contact_lcp.hpp).
+// Contact problems with polyhedral laws as one LCP (solvers/forms/contact_lcp.hpp).
 
 #include "problem_builders.hpp"
-#include "solvers/contact_lcp.hpp"
+#include "solvers/forms/contact_lcp.hpp"
 #include "solvers/vector_values.hpp"
 
 #include <catch2/catch.hpp>

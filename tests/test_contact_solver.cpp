@@ -1,10 +1,10 @@
 // The solver object, its options and the built-in strategies on problems with known answers.
 
 #include "problem_builders.hpp"
+#include "problems/files/fclib_file.hpp"
 #include "shared_data.hpp"
 #include "solvers/common_error.hpp"
 #include "solvers/contact_solver.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <catch2/catch.hpp>
 

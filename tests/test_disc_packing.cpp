@@ -5,7 +5,7 @@
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/delassus_assembly.hpp"
 #include "assembly/disc.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/error.hpp"
 
 #include "problem_builders.hpp"

@@ -1,5 +1,5 @@
 // NSCD dynamics (assembly/moreau_jean.hpp) and its validation scenes
-// (problems/validation/validation_scenes.hpp), each against its analytic value with the
+// (problems/scenes/validation/validation_scenes.hpp), each against its analytic value with the
 // tolerance stated. The solver is NSGS at a common-error tolerance τ = 1e-10; that error is
 // relative to max(‖q‖, ‖r‖, ‖u‖), here ‖q‖ ≈ g h (velocities dominate impulses in SI units for
 // these light discs), so a contact's velocity is right to ≈ τ g h and its impulse to ≈ τ g h
@@ -8,8 +8,8 @@
 #include "assembly/moreau_jean.hpp"
 #include "cli_runner.hpp"
 #include "deposited_packing.hpp"
-#include "problems/disc_packing.hpp"
-#include "problems/validation/validation_scenes.hpp"
+#include "problems/scenes/disc_packing.hpp"
+#include "problems/scenes/validation/validation_scenes.hpp"
 #include "scratch_directory.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"

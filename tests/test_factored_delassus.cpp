@@ -7,7 +7,7 @@
 #include "assembly/moreau_jean.hpp"
 #include "deposited_packing.hpp"
 #include "problem_builders.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 #include "solvers/factored_delassus.hpp"

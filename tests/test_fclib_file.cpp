@@ -5,11 +5,11 @@
 #include "laws/cohesive_contact_law.hpp"
 #include "laws/cohesive_zone_law.hpp"
 #include "laws/law_record.hpp"
+#include "problems/files/fclib_file.hpp"
+#include "problems/files/hdf5_file.hpp"
 #include "scratch_directory.hpp"
 #include "shared_data.hpp"
 #include "solvers/error.hpp"
-#include "solvers/fclib_file.hpp"
-#include "solvers/hdf5_file.hpp"
 #include "solvers/vector_values.hpp"
 
 #include <catch2/catch.hpp>
@@ -205,8 +205,8 @@ struct RawProblem {
   bool declared_chunked = false;
   std::string title = "raw problem", description = "written by test_fclib_file", math_info;
   std::vector<double> guess_r, guess_u, solution_r, solution_u;
-  // With `laws`, a /delassus_laws group (solvers/fclib_file.hpp): contact 0 Signorini–Coulomb,
-  // contact 1 the cohesive contact law γ = 0.5, d_w = 0.1, μ = 0.7, h = 0.01.
+  // With `laws`, a /delassus_laws group (problems/files/fclib_file.hpp): contact 0
+  // Signorini–Coulomb, contact 1 the cohesive contact law γ = 0.5, d_w = 0.1, μ = 0.7, h = 0.01.
   bool laws = false;
   int laws_version = 1;
   std::string law_names =

@@ -1,13 +1,13 @@
-// Siconos LCP text files (solvers/lcp_file.hpp) and the LCP solution file
-// (solvers/lcp_solution_file.hpp): the shared data loads with the sizes of its README, each text
-// line of the matrix block is a column of M, and bad input is one Error naming the file.
+// Siconos LCP text files (problems/files/lcp_file.hpp) and the LCP solution file
+// (problems/files/lcp_solution_file.hpp): the shared data loads with the sizes of its README, each
+// text line of the matrix block is a column of M, and bad input is one Error naming the file.
 
+#include "problems/files/lcp_file.hpp"
+#include "problems/files/lcp_solution_file.hpp"
 #include "scratch_directory.hpp"
 #include "shared_data.hpp"
-#include "solvers/dense_lcp.hpp"
 #include "solvers/error.hpp"
-#include "solvers/lcp_file.hpp"
-#include "solvers/lcp_solution_file.hpp"
+#include "solvers/forms/dense_lcp.hpp"
 
 #include <hdf5.h>
 #include <catch2/catch.hpp>

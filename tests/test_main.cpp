@@ -3,7 +3,7 @@
 #include <petscsys.h>
 #include <catch2/catch.hpp>
 
-#include "problems/startup_leak_scope.hpp"
+#include "problems/cli/startup_leak_scope.hpp"
 
 int main(int argc, char* argv[]) {
   {

@@ -5,10 +5,10 @@
 
 #include "cli_runner.hpp"
 #include "problem_builders.hpp"
+#include "problems/files/fclib_file.hpp"
 #include "scratch_directory.hpp"
 #include "shared_data.hpp"
 #include "solvers/contact_solver.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <sys/wait.h>
 #include <catch2/catch.hpp>

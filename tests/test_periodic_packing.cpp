@@ -1,10 +1,11 @@
-// The periodic-in-x variant of the disc packing (problems/disc_packing.hpp): dense and at rest
-// with every gap measured at the minimum image, contacts across the seam, deterministic, and at
-// rest in the periodic Moreau–Jean stepper (assembly/moreau_jean.hpp, MoreauJeanOptions::period).
+// The periodic-in-x variant of the disc packing (problems/scenes/disc_packing.hpp): dense and at
+// rest with every gap measured at the minimum image, contacts across the seam, deterministic, and
+// at rest in the periodic Moreau–Jean stepper (assembly/moreau_jean.hpp,
+// MoreauJeanOptions::period).
 
 #include "assembly/body_state.hpp"
 #include "assembly/moreau_jean.hpp"
-#include "problems/disc_packing.hpp"
+#include "problems/scenes/disc_packing.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
 

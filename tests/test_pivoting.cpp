@@ -1,16 +1,17 @@
-// The pivoting references (solvers/lemke.cpp, solvers/enumerative.cpp): exact answers on the
-// Siconos LCP test data and on 2D friction through its LCP form, honest failures where no
-// solution exists or the method cannot reach one, and `delassus solve -lcp` as a user runs it.
+// The pivoting references (solvers/strategies/lemke.cpp, solvers/strategies/enumerative.cpp): exact
+// answers on the Siconos LCP test data and on 2D friction through its LCP form, honest failures
+// where no solution exists or the method cannot reach one, and `delassus solve -lcp` as a user runs
+// it.
 
 #include "cli_runner.hpp"
 #include "problem_builders.hpp"
+#include "problems/files/fclib_file.hpp"
+#include "problems/files/lcp_file.hpp"
 #include "scratch_directory.hpp"
 #include "shared_data.hpp"
-#include "solvers/contact_lcp.hpp"
 #include "solvers/contact_solver.hpp"
-#include "solvers/dense_lcp.hpp"
-#include "solvers/fclib_file.hpp"
-#include "solvers/lcp_file.hpp"
+#include "solvers/forms/contact_lcp.hpp"
+#include "solvers/forms/dense_lcp.hpp"
 
 #include <hdf5.h>
 #include <sys/wait.h>

@@ -1,16 +1,16 @@
-// What `delassus run` writes (problems/run_output.hpp, problems/problem_dumps.hpp) and the
-// packing scene (problems/validation/packing_scene.cpp): the HDF5 output holds one row per step
-// and snapshots that match the run; dumped problems reload with their stored solution scoring
-// the error the run reported and re-solve from zero; bad options are refused with nothing
+// What `delassus run` writes (problems/output/run_output.hpp, problems/output/problem_dumps.hpp)
+// and the packing scene (problems/scenes/validation/packing_scene.cpp): the HDF5 output holds one
+// row per step and snapshots that match the run; dumped problems reload with their stored solution
+// scoring the error the run reported and re-solve from zero; bad options are refused with nothing
 // written; a failed step leaves its problem for replay and no output file.
 
 #include "cli_runner.hpp"
 #include "hdf5_dataset.hpp"
 #include "problem_builders.hpp"
-#include "problems/validation/validation_scenes.hpp"
+#include "problems/files/hdf5_file.hpp"
+#include "problems/scenes/validation/validation_scenes.hpp"
 #include "scratch_directory.hpp"
 #include "solvers/contact_solver.hpp"
-#include "solvers/hdf5_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -3,10 +3,10 @@
 
 #include "cli_runner.hpp"
 #include "problem_builders.hpp"
+#include "problems/files/fclib_file.hpp"
 #include "scratch_directory.hpp"
 #include "shared_data.hpp"
 #include "solvers/common_error.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <hdf5.h>
 #include <sys/wait.h>

@@ -1,14 +1,14 @@
 // PETSc SNES VI (-cs_type vi) and Tao (-cs_type tao) on LCPs and on contact problems through
-// their MCP forms (solvers/box_mcp.hpp): known solutions, agreement with NSGS, degenerate LCPs
-// judged by the framework's verdict, refusals with clear errors, and -cs_view through the CLI.
+// their MCP forms (solvers/forms/box_mcp.hpp): known solutions, agreement with NSGS, degenerate
+// LCPs judged by the framework's verdict, refusals with clear errors, and -cs_view through the CLI.
 
 #include "cli_runner.hpp"
 #include "problem_builders.hpp"
+#include "problems/files/fclib_file.hpp"
 #include "scratch_directory.hpp"
 #include "shared_data.hpp"
-#include "solvers/box_mcp.hpp"
 #include "solvers/contact_solver.hpp"
-#include "solvers/fclib_file.hpp"
+#include "solvers/forms/box_mcp.hpp"
 
 #include <sys/wait.h>
 #include <catch2/catch.hpp>

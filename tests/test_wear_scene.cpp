@@ -1,14 +1,14 @@
-// The wear scene (problems/wear/wear_scene.hpp): built as stated (phases, bonds, first bodies),
-// its measures within their ranges and consistent, its options refused by name; a short run.
-// What it shows physically (damage trends against the paper) is issue 6's, not asserted here.
+// The wear scene (problems/scenes/wear/wear_scene.hpp): built as stated (phases, bonds, first
+// bodies), its measures within their ranges and consistent, its options refused by name; a short
+// run. What it shows physically (damage trends against the paper) is issue 6's, not asserted here.
 
 #include "cli_runner.hpp"
 #include "hdf5_dataset.hpp"
 #include "laws/cohesive_zone_law.hpp"
 #include "problem_builders.hpp"
-#include "problems/wear/wear_scene.hpp"
+#include "problems/files/fclib_file.hpp"
+#include "problems/scenes/wear/wear_scene.hpp"
 #include "scratch_directory.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -160,13 +160,13 @@ TEST_CASE("C in MPa/mm and w in N/mm (-wear_czm_length_unit mm): the same run as
                     "option -wear_czm_length_unit: value 'cm' is not allowed; must be um or mm");
 }
 
-// Every file of problems/wear/paper/ names only options the scene reads, alone and with the
+// Every file of problems/scenes/wear/paper/ names only options the scene reads, alone and with the
 // reading of Table 1 in N, mm, MPa; one step of a 10 x 5 um cut of each.
 TEST_CASE("the paper's options files are accepted, in either reading of Table 1's units",
           "[wear][cli]") {
   const auto directory = delassus::testing::scratch_directory("wear_paper_files");
   const std::filesystem::path paper =
-      std::filesystem::path(DELASSUS_SOURCE_DIR) / "problems" / "wear" / "paper";
+      std::filesystem::path(DELASSUS_SOURCE_DIR) / "problems" / "scenes" / "wear" / "paper";
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(paper)) {
     if (entry.path().extension() != ".opts") continue;

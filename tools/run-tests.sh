@@ -16,7 +16,7 @@ fuzz_dir=${DELASSUS_FUZZ_BUILD_DIR:-build-fuzz}
 
 # Sanitizer settings for stages 2 and 3: stop at the first report; LeakSanitizer skips only the
 # third-party frames of tools/lsan.supp (Open MPI's finalize; what PetscInitialize allocates is
-# not tracked at all, problems/startup_leak_scope.hpp); PETSc's own signal handler is off so
+# not tracked at all, problems/cli/startup_leak_scope.hpp); PETSc's own signal handler is off so
 # that a crash reaches AddressSanitizer with its stack.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-fast_unwind_on_malloc=0:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

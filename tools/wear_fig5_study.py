@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The scaled Fig. 5 study of issue 6 (paper section 3.1): runs the wear case with the three
-files problems/wear/paper/fig05-*.opts (homogeneous model 1, C = 1e7 everywhere; homogeneous
+files problems/scenes/wear/paper/fig05-*.opts (homogeneous model 1, C = 1e7 everywhere; homogeneous
 model 2, C = 1e5 everywhere; the heterogeneous model, geometry 1 with C = 1e5 matrix and
 interface and 1e7 between inclusion discs) on several depositions, scaled down as the geometry
 study is, and prints the numbers behind the paper's findings and whether they hold:

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The scaled three-geometry study of issue 6 (paper section 3.2, Figs. 8-11): runs the wear case
 for geometries 1 (mixed), 2 (short) and 3 (long inclusions) with the options of
-problems/wear/paper/fig08-11-geometry-G.opts except the size and duration (given here, scaled
+problems/scenes/wear/paper/fig08-11-geometry-G.opts except the size and duration (given here, scaled
 down), then prints the numbers behind each of the paper's findings and whether it holds, after
 a check that the run is the paper's kind of wear at all:
 
@@ -57,7 +57,7 @@ def output_of(out, geometry, seed):
 
 
 def paper_run_command(delassus, options_name, extra, seed, output):
-    """`delassus run` of problems/wear/paper/<options_name>.opts, scaled (SCALED, then `extra`),
+    """`delassus run` of problems/scenes/wear/paper/<options_name>.opts, scaled (SCALED, then `extra`),
     on deposition `seed` without figures (None: the default deposition, with them)."""
     options_file = os.path.join(os.path.dirname(__file__), "..", "problems", "wear", "paper",
                                 f"{options_name}.opts")

@@ -3,7 +3,7 @@ what the numbers of its contactor_phases mean, and its /scene time series (read 
 from the run file of any scene).
 
 delassus writes the phases as the /run attribute phase_names
-("matrix,inclusion,upper_body,lower_body", problems/wear/wear_scene.hpp); files written before
+("matrix,inclusion,upper_body,lower_body", problems/scenes/wear/wear_scene.hpp); files written before
 that attribute existed (2026-12-15) used the same numbers, which are then assumed.
 
 A run still going, or stopped, has no run file yet, but its checkpoint holds the output so far

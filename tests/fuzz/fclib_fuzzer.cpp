@@ -4,9 +4,9 @@
 // identifier left open after the reads is a defect.
 
 #include "fuzz_petsc.hpp"
+#include "problems/files/fclib_file.hpp"
 #include "scratch_file.hpp"
 #include "solvers/error.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <hdf5.h>
 

@@ -7,8 +7,8 @@
 #include "laws/cohesive_contact_law.hpp"
 #include "laws/cohesive_zone_law.hpp"
 #include "problem_builders.hpp"
+#include "problems/files/fclib_file.hpp"
 #include "solvers/error.hpp"
-#include "solvers/fclib_file.hpp"
 
 #include <petscsys.h>
 

@@ -3,9 +3,9 @@
 // a leak or an unbounded allocation is a defect.
 
 #include "fuzz_petsc.hpp"
+#include "problems/files/lcp_file.hpp"
 #include "scratch_file.hpp"
 #include "solvers/error.hpp"
-#include "solvers/lcp_file.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -5,9 +5,9 @@
 // leak is a defect.
 
 #include "fuzz_petsc.hpp"
+#include "problems/cli/petsc_argument_check.hpp"
 #include "solvers/contact_solver.hpp"
 #include "solvers/error.hpp"
-#include "solvers/petsc_argument_check.hpp"
 
 #include <strings.h>
 #include <cstddef>
