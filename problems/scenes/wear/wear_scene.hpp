@@ -70,8 +70,8 @@ struct WearParameters {
   double energy = 1e-2;              // -wear_energy: w, J/m²
   // -wear_czm_length_unit: the length unit C and w above are given in. "um" (the scene's): C in
   // MPa/µm, w in J/m² (= µN/µm). "mm": C in MPa/mm (N/mm³), w in N/mm (= 1000 J/m²): Table 1
-  // read in N, mm and MPa (docs/wear.md, "Units", and docs/wear-study.md, "Table 1 in N, mm and
-  // MPa"). The scene converts.
+  // read in N, mm and MPa (docs/wear.md, "Units", and docs/studies/wear-mm-reading.md, "Table 1
+  // in N, mm and MPa"). The scene converts.
   std::string czm_length_unit = "um";
   double cutoff = 1e-3;         // -wear_cutoff: β below it breaks
   double cohesion = 0.0;        // -wear_cohesion: γ between debris, µN
