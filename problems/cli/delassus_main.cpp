@@ -1,7 +1,7 @@
 // The `delassus` program: a PETSc application with subcommands.
 //   delassus solve -problem FILE [-solution OUT.hdf5] [solver options]
 //   delassus demo  [options]
-//   delassus run   -scene drop|incline|column|chain|packing|bond|wear [options]
+//   delassus run   -scene NAME [options]   (the scenes of problems/scenes/register_scenes.cpp)
 // Errors print one line "delassus: error: …" and exit with status 1; a solve that does not
 // converge exits with status 2.
 
@@ -9,6 +9,7 @@
 #include "problems/cli/commands.hpp"
 #include "problems/cli/petsc_argument_check.hpp"
 #include "problems/cli/startup_leak_scope.hpp"
+#include "problems/scenes/scene_registry.hpp"
 #include "solvers/error.hpp"
 
 #include <petscsys.h>
@@ -20,14 +21,19 @@
 
 namespace {
 
-const char usage[] =
-    "usage: delassus <command> [options]\n"
-    "commands:\n"
-    "  solve -problem FILE [-solution OUT.hdf5] [-cs_type TYPE -cs_tol TOL ...]\n"
-    "        solve an fclib contact problem and print a summary line\n"
-    "  demo  [-demo_discs N ...] [-cs_... options]\n"
-    "        generate a 2D disc packing under load and compare solver strategies\n"
-    "Every command takes PETSc options (-options_file FILE, -help, -log_view).\n";
+// The top-level help, with the scenes of the registry.
+std::string usage() {
+  return "usage: delassus <command> [options]\n"
+         "commands:\n"
+         "  solve -problem FILE [-solution OUT.hdf5] [-cs_type TYPE -cs_tol TOL ...]\n"
+         "        solve an fclib contact problem and print a summary line\n"
+         "  demo  [-demo_discs N ...] [-cs_... options]\n"
+         "        generate a 2D disc packing under load and compare solver strategies\n"
+         "  run   -scene NAME [-steps N -dt h ...] [-NAME_... options] [-output RUN.h5 ...]\n"
+         "        run a scene of NSCD dynamics and print what it measured; the scenes:\n" +
+         delassus::scene_catalogue("          ") +
+         "Every command takes PETSc options (-options_file FILE, -help, -log_view).\n";
+}
 
 // A misspelt option (-cs_tolerance for -cs_tol) is never read, so it would go unnoticed; PETSc
 // knows which options nobody queried. Said at the end, not refused at the start: some options
@@ -51,7 +57,7 @@ void warn_of_unused_options() {
 
 int main(int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') {
-    std::fputs(usage, argc < 2 ? stderr : stdout);
+    std::fputs(usage().c_str(), argc < 2 ? stderr : stdout);
     return argc < 2 || (std::strcmp(argv[1], "-help") != 0 && std::strcmp(argv[1], "-h") != 0);
   }
   const std::string command = argv[1];
@@ -67,7 +73,8 @@ int main(int argc, char** argv) {
   delassus::use_one_blas_thread_unless_asked();
   {
     const delassus::ThirdPartyStartupScope startup;
-    if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, usage) != 0) return 1;
+    static const std::string help = usage();  // PETSc may keep the pointer
+    if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, help.c_str()) != 0) return 1;
   }
   // Errors come back to us as codes; we print one line instead of PETSc's traceback.
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);

@@ -26,7 +26,7 @@
 //
 // Periodic variant (DiscPackingParameters::periodic): no side walls, a floor only, and x
 // periodic of period L = box_width · 2R̄, the way a wide bed is sampled by one cell of it
-// (issue 4: the dynamics benchmark and the periodic validation scenes). Drop abscissae are
+// (for the dynamics benchmark and the periodic validation scenes). Drop abscissae are
 // uniform in [0, L); a falling or rolling disc follows one continuous (unwrapped) path and sees
 // every placed disc at each of its images x_k + j L near that path, so it can land or rest on a
 // neighbour across the seam. Placed centres are stored wrapped into [0, L). A disc–disc contact

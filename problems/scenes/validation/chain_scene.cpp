@@ -1,10 +1,12 @@
 // (d) A chain of touching discs hit at one end (problems/scenes/validation/validation_scenes.hpp).
 
+#include "problems/scenes/scene.hpp"
 #include "problems/scenes/validation/scene_support.hpp"
 #include "problems/scenes/validation/validation_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace delassus {
 
@@ -59,5 +61,34 @@ ChainResult run_chain_scene(const ChainParameters& parameters, ContactSolver& so
   result.common_velocity = sum / bodies;
   return result;
 }
+
+namespace {
+
+class ChainScene final : public SceneOf<ChainParameters, ChainResult, run_chain_scene> {
+ public:
+  std::vector<SceneOption> options() override {
+    std::vector<SceneOption> options =
+        disc_options("disc radius, m", &parameters_.radius, &parameters_.density,
+                     &parameters_.depth, &parameters_.friction);
+    options.push_back({"discs", "discs at rest (the striker is one more)", &parameters_.discs});
+    options.push_back({"velocity", "striker velocity, m/s", &parameters_.velocity});
+    return options;
+  }
+  void print_summary() const override {
+    const ChainResult& r = result_;
+    std::printf(
+        "chain: common velocity %.9g m/s (analytic V/(n+1) = %.9g m/s), max deviation %.3g m/s; "
+        "momentum %.9g -> %.9g N s; impact at step %d, max penetration %.3g m\n",
+        r.common_velocity, r.analytic_velocity, r.max_velocity_deviation, r.momentum_before,
+        r.momentum_after, r.impact_step, r.max_penetration);
+    print_run_totals(r.totals);
+  }
+};
+
+}  // namespace
+
+extern const SceneRegistration chain_scene{
+    "chain", "a striker hits a chain of touching discs: they move on as one",
+    make_scene<ChainScene>};
 
 }  // namespace delassus

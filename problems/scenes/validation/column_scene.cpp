@@ -1,10 +1,12 @@
 // (c) A column of discs at rest on a floor (problems/scenes/validation/validation_scenes.hpp).
 
+#include "problems/scenes/scene.hpp"
 #include "problems/scenes/validation/scene_support.hpp"
 #include "problems/scenes/validation/validation_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace delassus {
 
@@ -27,7 +29,8 @@ ColumnResult run_column_scene(const ColumnParameters& parameters, ContactSolver&
   for (int k = 0; k < n; ++k) state.add_disc(disc, {0.0, parameters.radius * (1.0 + 2.0 * k)});
   MoreauJeanStepper stepper(
       std::move(state), {Wall{{0.0, 0.0}, {0.0, 1.0}}},
-      scene::stepper_options(parameters.stepping, 1e-3 * parameters.radius, parameters.friction));
+      scene::stepper_options(parameters.stepping, scene::kRestingAlertRatio * parameters.radius,
+                             parameters.friction));
   observer.start(stepper);
 
   ColumnResult result;
@@ -52,5 +55,34 @@ ColumnResult run_column_scene(const ColumnParameters& parameters, ContactSolver&
   }
   return result;
 }
+
+namespace {
+
+class ColumnScene final : public SceneOf<ColumnParameters, ColumnResult, run_column_scene> {
+ public:
+  std::vector<SceneOption> options() override {
+    std::vector<SceneOption> options =
+        disc_options("disc radius, m", &parameters_.radius, &parameters_.density,
+                     &parameters_.depth, &parameters_.friction);
+    options.push_back({"discs", "number of discs", &parameters_.discs});
+    options.push_back({"gravity", "gravity, m/s^2", &parameters_.gravity});
+    return options;
+  }
+  void print_summary() const override {
+    const ColumnResult& r = result_;
+    std::printf(
+        "column: floor force %.9g N (analytic n m g = %.9g N); max |r_n/h - weight above| "
+        "%.3g N, max |r_t/h| %.3g N (analytic 0); max speed %.3g m/s; %d contacts\n",
+        r.floor_force, r.column_weight, r.max_force_deviation, r.max_tangential_force,
+        r.max_velocity, r.contacts);
+    print_run_totals(r.totals);
+  }
+};
+
+}  // namespace
+
+extern const SceneRegistration column_scene{
+    "column", "a column of discs at rest on a floor: each contact carries the weight above",
+    make_scene<ColumnScene>};
 
 }  // namespace delassus

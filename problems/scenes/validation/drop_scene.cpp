@@ -1,10 +1,12 @@
 // (a) A disc dropped on a fixed floor (problems/scenes/validation/validation_scenes.hpp).
 
+#include "problems/scenes/scene.hpp"
 #include "problems/scenes/validation/scene_support.hpp"
 #include "problems/scenes/validation/validation_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace delassus {
 
@@ -60,5 +62,34 @@ DropResult run_drop_scene(const DropParameters& parameters, ContactSolver& solve
   result.final_velocity = stepper.state().velocities[0].head<2>().norm();
   return result;
 }
+
+namespace {
+
+class DropScene final : public SceneOf<DropParameters, DropResult, run_drop_scene> {
+ public:
+  std::vector<SceneOption> options() override {
+    std::vector<SceneOption> options =
+        disc_options("disc radius, m", &parameters_.radius, &parameters_.density,
+                     &parameters_.depth, &parameters_.friction);
+    options.push_back({"height", "initial gap above the floor, m", &parameters_.height});
+    options.push_back({"gravity", "gravity, m/s^2", &parameters_.gravity});
+    return options;
+  }
+  void print_summary() const override {
+    const DropResult& r = result_;
+    std::printf(
+        "drop: impact at t = %.6g s (analytic sqrt(2H/g) = %.6g s); at rest r_n/h = %.6g N "
+        "(analytic m g = %.6g N); max penetration %.3g m, max rebound velocity %.3g m/s "
+        "(analytic 0, 0)\n",
+        r.impact_time, r.analytic_impact_time, r.rest_force, r.weight, r.max_penetration,
+        r.max_rebound_velocity);
+    print_run_totals(r.totals);
+  }
+};
+
+}  // namespace
+
+extern const SceneRegistration drop_scene{
+    "drop", "a disc dropped on a floor: inelastic impact, then rest", make_scene<DropScene>};
 
 }  // namespace delassus

@@ -1,10 +1,12 @@
 // (b) A disc on an incline with friction (problems/scenes/validation/validation_scenes.hpp).
 
+#include "problems/scenes/scene.hpp"
 #include "problems/scenes/validation/scene_support.hpp"
 #include "problems/scenes/validation/validation_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace delassus {
@@ -32,8 +34,9 @@ InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolv
   BodyState state;
   state.gravity = {0.0, -g};
   state.add_disc(disc, radius * normal);  // touching the incline, at rest
-  MoreauJeanStepper stepper(std::move(state), {Wall{Eigen::Vector2d::Zero(), normal}},
-                            scene::stepper_options(parameters.stepping, 1e-3 * radius, mu));
+  MoreauJeanStepper stepper(
+      std::move(state), {Wall{Eigen::Vector2d::Zero(), normal}},
+      scene::stepper_options(parameters.stepping, scene::kRestingAlertRatio * radius, mu));
   observer.start(stepper);
 
   InclineResult result;
@@ -61,5 +64,34 @@ InclineResult run_incline_scene(const InclineParameters& parameters, ContactSolv
   result.slip_velocity = speed - velocity[2] * radius;
   return result;
 }
+
+namespace {
+
+class InclineScene final : public SceneOf<InclineParameters, InclineResult, run_incline_scene> {
+ public:
+  std::vector<SceneOption> options() override {
+    std::vector<SceneOption> options =
+        disc_options("disc radius, m", &parameters_.radius, &parameters_.density,
+                     &parameters_.depth, &parameters_.friction);
+    options.push_back({"angle", "slope angle, degrees in (0, 90)", &parameters_.angle_degrees});
+    options.push_back({"gravity", "gravity, m/s^2", &parameters_.gravity});
+    return options;
+  }
+  void print_summary() const override {
+    const InclineResult& r = result_;
+    std::printf(
+        "incline: %s; a = %.9g m/s^2 (analytic %.9g), angular acceleration %.9g rad/s^2 "
+        "(analytic %.9g); slip velocity %.3g m/s, max |gap| %.3g m\n",
+        r.rolls ? "rolls (mu >= tan(alpha)/3)" : "slides (mu < tan(alpha)/3)", r.acceleration,
+        r.analytic_acceleration, r.angular_acceleration, r.analytic_angular_acceleration,
+        r.slip_velocity, r.max_gap);
+    print_run_totals(r.totals);
+  }
+};
+
+}  // namespace
+
+extern const SceneRegistration incline_scene{
+    "incline", "a disc on a slope with friction: rolls or slides", make_scene<InclineScene>};
 
 }  // namespace delassus

@@ -10,6 +10,11 @@
 
 namespace delassus::scene {
 
+// The alert distance of the scenes whose contacts are closed from the start and barely move
+// (incline, column, bond), over the disc radius: enough to keep them in the set, too little to
+// catch a contact that would not touch within the step.
+inline constexpr double kRestingAlertRatio = 1e-3;
+
 // Throws Error "option -NAME: value V is not allowed; must be WHAT" unless `ok`.
 void require(bool ok, const std::string& option, double value, const std::string& what);
 

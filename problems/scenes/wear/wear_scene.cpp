@@ -184,11 +184,17 @@ double friction_surface_slip(const BodyState& state, std::span<const PersistentC
   return count > 0 ? sum / count : 0.0;
 }
 
-WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
-                          const SceneObserver& observer) {
-  check(given);
-  const WearParameters p = in_scene_units(given);
-  // The sample: enough discs for a dense bed somewhat higher than H, cut at H.
+namespace {
+
+// The deposition makes discs for this fraction of L H: deposited at a solid fraction near 0.75,
+// they make a bed somewhat higher than H, then cut at H.
+constexpr double kDepositedAreaFraction = 0.85;
+// The settling's contact solves: no accuracy of the shear's is needed (the bed is rearranged,
+// not measured), and a rearranging unbonded bed is where NSGS is slow.
+constexpr double kSettleTolerance = 1e-5;
+constexpr int kSettleMaxIterations = 5000;
+
+DiscPacking deposited_sample(const WearParameters& p) {
   DiscPackingParameters deposition;
   deposition.mean_radius = p.mean_radius;
   deposition.polydispersity = p.polydispersity;
@@ -199,45 +205,67 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   deposition.seed = static_cast<std::uint64_t>(p.seed);
   const double mean_area = std::numbers::pi * p.mean_radius * p.mean_radius *
                            (1.0 + p.polydispersity * p.polydispersity / 3.0);
-  deposition.discs = static_cast<int>(std::ceil(0.85 * p.length * p.height / mean_area));
-  DiscPacking packing;
+  deposition.discs =
+      static_cast<int>(std::ceil(kDepositedAreaFraction * p.length * p.height / mean_area));
   try {
-    packing = generate_disc_packing(deposition);
+    return generate_disc_packing(deposition);
   } catch (const Error& error) {
     throw Error(std::string("-scene wear (options -wear_length, -wear_height, -wear_radius): ") +
                 error.what());
   }
-  const double period = *packing.period;
-  const std::vector<Band> bands = inclusion_bands(p);
+}
 
+// The bodies of the scene and where its parts are.
+struct WearBodies {
   BodyState state;
-  WearResult result;
-  double top = 0.0;
+  double period = 0.0;
+  double top = 0.0;  // of the sample's highest disc, µm
+  int lower = 0, upper = 0;
+};
+
+// The sample's discs below H, those in an inclusion band of the inclusion phase (counted in
+// result.inclusion_discs, result.discs the sample's).
+WearBodies sample_with_phases(const DiscPacking& packing, const WearParameters& p,
+                              WearResult& result) {
+  const std::vector<Band> bands = inclusion_bands(p);
+  WearBodies bodies;
+  bodies.period = *packing.period;
   for (std::size_t k = 0; k < packing.discs.size(); ++k) {
     const Eigen::Vector2d& centre = packing.centres[k];
     if (centre.y() > p.height) continue;
-    state.add_disc(packing.discs[k], centre);
-    top = std::max(top, centre.y() + packing.discs[k].radius);
+    bodies.state.add_disc(packing.discs[k], centre);
+    bodies.top = std::max(bodies.top, centre.y() + packing.discs[k].radius);
     for (const Band& band : bands)
       if (centre.x() >= band.x0 && centre.x() <= band.x1 && centre.y() <= band.length) {
-        state.contactors.back().phase = kInclusionPhase;
+        bodies.state.contactors.back().phase = kInclusionPhase;
         ++result.inclusion_discs;
       }
   }
-  result.discs = state.bodies();
-  // Lower body: its discs' tops at the floor y = 0; upper body: resting on the highest disc.
-  const int lower = state.bodies();
-  const double lower_radius = p.lower_radius_ratio * p.mean_radius;
-  add_rough_row(state, period, lower_radius, -lower_radius, p.density, p.depth, kLowerPhase);
-  state.kinds[lower] = {DofKind::imposed_velocity, DofKind::blocked, DofKind::blocked};
-  state.imposed[lower] = DiscVector(p.speed, 0.0, 0.0);
-  const int upper = state.bodies();
-  const double upper_radius = p.upper_radius_ratio * p.mean_radius;
-  add_rough_row(state, period, upper_radius, top + upper_radius, p.density, p.depth, kUpperPhase);
-  state.kinds[upper] = {DofKind::blocked, DofKind::imposed_force, DofKind::blocked};
-  // F = P L t (MPa · µm² = µN): the load scales with the sample, the pressure is Table 1's.
-  state.imposed[upper] = DiscVector(0.0, -p.pressure * period * p.depth, 0.0);
+  result.discs = bodies.state.bodies();
+  return bodies;
+}
 
+// Lower body: its discs' tops at the floor y = 0, driven at V; upper body: resting on the
+// highest disc, loaded by F.
+void add_first_bodies(WearBodies& bodies, const WearParameters& p) {
+  BodyState& state = bodies.state;
+  bodies.lower = state.bodies();
+  const double lower_radius = p.lower_radius_ratio * p.mean_radius;
+  add_rough_row(state, bodies.period, lower_radius, -lower_radius, p.density, p.depth, kLowerPhase);
+  state.kinds[bodies.lower] = {DofKind::imposed_velocity, DofKind::blocked, DofKind::blocked};
+  state.imposed[bodies.lower] = DiscVector(p.speed, 0.0, 0.0);
+  bodies.upper = state.bodies();
+  const double upper_radius = p.upper_radius_ratio * p.mean_radius;
+  add_rough_row(state, bodies.period, upper_radius, bodies.top + upper_radius, p.density, p.depth,
+                kUpperPhase);
+  state.kinds[bodies.upper] = {DofKind::blocked, DofKind::imposed_force, DofKind::blocked};
+  // F = P L t (MPa · µm² = µN): the load scales with the sample, the pressure is Table 1's.
+  state.imposed[bodies.upper] = DiscVector(0.0, -p.pressure * bodies.period * p.depth, 0.0);
+}
+
+// The laws of every pair of phases: the bonds of the sample among itself and with the upper
+// body, the cohesion with the lower body.
+std::shared_ptr<InteractionTable> interaction_table(const WearParameters& p) {
   auto table = std::make_shared<InteractionTable>(4, p.depth);
   // μ of the unbonded contacts (-wear_friction) for every pair, Signorini–Coulomb's and the
   // cohesion's; the bonds' Coulomb part has its own (-wear_bond_friction, bond_with).
@@ -262,171 +290,258 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
                             "cohesion options): ") +
                 error.what());
   }
+  return table;
+}
 
-  // Settling: the deposited bed is loose (solid fraction ≈ 0.75, every disc on two supports)
-  // and meets the first bodies at a few points only. Bonding it as deposited would bond a
-  // sample that the load then crushes dynamically (the upper body lands on a few discs). So,
-  // as one prepares a DEM sample: compact it under F between the first bodies, lower body at
-  // rest, no bonds and no friction (Signorini), until it carries the load; bond what then
-  // touches; start shearing from rest. Rigid contacts without springs allow a longer step here.
-  if (p.settle_steps > 0) {
-    state.imposed[lower] = DiscVector(0.0, 0.0, 0.0);
-    SceneStepping settling{p.settle_steps, p.settle_time_step, 1.0};
-    MoreauJeanStepper settler(std::move(state), {}, wear_stepper_options(settling, p, period));
-    // Its own solver, options prefixed by wear_settle_ (-wear_settle_cs_tol …): the compaction
-    // needs no accuracy of the shear's solves, and a rearranging unbonded bed is where NSGS is
-    // slow.
-    ContactSolver settle_solver;
-    settle_solver.set_options_prefix("wear_settle_");
-    settle_solver.set_tolerance(1e-5);
-    settle_solver.set_max_iterations(5000);
-    settle_solver.set_fallback_type("prox");
-    settle_solver.set_from_options();
-    for (int step = 0; step < p.settle_steps; ++step) {
-      const StepRecord record = settler.step(settle_solver);
-      result.settle_iterations += record.iterations;
-    }
-    state = settler.state();
-    for (const DiscVector& v : state.velocities)
-      result.settle_speed = std::max(result.settle_speed, std::hypot(v(0), v(1)));
-    for (DiscVector& v : state.velocities) v.setZero();
-    state.imposed[lower] = DiscVector(p.speed, 0.0, 0.0);
-    result.settle_descent = top + p.mean_radius - state.positions[upper].y();
+// Settling: the deposited bed is loose (solid fraction ≈ 0.75, every disc on two supports)
+// and meets the first bodies at a few points only. Bonding it as deposited would bond a
+// sample that the load then crushes dynamically (the upper body lands on a few discs). So,
+// as one prepares a DEM sample: compact it under F between the first bodies, lower body at
+// rest, no bonds and no friction (Signorini), until it carries the load; bond what then
+// touches; start shearing from rest. Rigid contacts without springs allow a longer step here.
+void settle(WearBodies& bodies, const WearParameters& p, WearResult& result) {
+  BodyState& state = bodies.state;
+  state.imposed[bodies.lower] = DiscVector(0.0, 0.0, 0.0);
+  SceneStepping settling{p.settle_steps, p.settle_time_step, 1.0};
+  MoreauJeanStepper settler(std::move(state), {}, wear_stepper_options(settling, p, bodies.period));
+  // Its own solver, options prefixed by wear_settle_ (-wear_settle_cs_tol …).
+  ContactSolver settle_solver;
+  settle_solver.set_options_prefix("wear_settle_");
+  settle_solver.set_tolerance(kSettleTolerance);
+  settle_solver.set_max_iterations(kSettleMaxIterations);
+  settle_solver.set_fallback_type("prox");
+  settle_solver.set_from_options();
+  for (int step = 0; step < p.settle_steps; ++step) {
+    const StepRecord record = settler.step(settle_solver);
+    result.settle_iterations += record.iterations;
   }
+  state = settler.state();
+  for (const DiscVector& v : state.velocities)
+    result.settle_speed = std::max(result.settle_speed, std::hypot(v(0), v(1)));
+  for (DiscVector& v : state.velocities) v.setZero();
+  state.imposed[bodies.lower] = DiscVector(p.speed, 0.0, 0.0);
+  result.settle_descent = bodies.top + p.mean_radius - state.positions[bodies.upper].y();
+}
 
-  MoreauJeanOptions options = wear_stepper_options(p.stepping, p, period);
-  options.interactions = table;
-  MoreauJeanStepper stepper(std::move(state), {}, options);
-  result.bonds = stepper.create_bonds(p.bonding_distance);
-  // Initial bonds of each sample disc (n_i⁰ of eq. 7), by contactor = body index of the discs.
-  // And n⁰ per pair of sample phases (0 matrix–matrix, 1 matrix–inclusion, 2 inclusion–
-  // inclusion: the sum of the two phases). Broken bonds that leave the contact set still count;
-  // counted before the observer may restore a checkpoint, whose set has lost them.
+// The pair of sample phases of a contact (0 matrix–matrix, 1 matrix–inclusion, 2 inclusion–
+// inclusion: the sum of the two phases), −1 when a side is not a sample disc.
+int sample_pair(const BodyState& state, const ContactKey& key) {
+  const int phase_a = state.contactors[key.a].phase, phase_b = state.contactors[key.b].phase;
+  return phase_a <= kInclusionPhase && phase_b <= kInclusionPhase ? phase_a + phase_b : -1;
+}
+
+// What the measures of every step refer to: the bonds made at t = 0.
+struct InitialBonds {
+  std::vector<int> per_disc;  // n_i⁰ of eq. 7, by contactor = body index of the sample's discs
+};
+
+// Initial bonds of each sample disc and n⁰ per class (result.bonds_per_class). Broken bonds that
+// leave the contact set still count; counted before the observer may restore a checkpoint,
+// whose set has lost them.
+InitialBonds count_initial_bonds(const MoreauJeanStepper& stepper, WearResult& result) {
   const BodyState& initial = stepper.state();
-  const auto sample_pair = [&](const ContactKey& key) {
-    const int phase_a = initial.contactors[key.a].phase, phase_b = initial.contactors[key.b].phase;
-    return phase_a <= kInclusionPhase && phase_b <= kInclusionPhase ? phase_a + phase_b : -1;
-  };
-  std::vector<int> initial_bonds(result.discs, 0);
+  InitialBonds initial_bonds{std::vector<int>(result.discs, 0)};
+  std::vector<int>& per_disc = initial_bonds.per_disc;
   std::array<int, 4>& bonds_pair = result.bonds_per_class;  // the sample pairs first
   for (const PersistentContact& contact : stepper.contact_set().contacts())
     if (contact.bond.bonded_at_start) {
-      if (contact.key.a < result.discs) ++initial_bonds[contact.key.a];
-      if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
-      if (const int pair = sample_pair(contact.key); pair >= 0) ++bonds_pair[pair];
+      if (contact.key.a < result.discs) ++per_disc[contact.key.a];
+      if (contact.key.b < result.discs) ++per_disc[contact.key.b];
+      if (const int pair = sample_pair(initial, contact.key); pair >= 0) ++bonds_pair[pair];
     }
   bonds_pair[3] = result.bonds - bonds_pair[0] - bonds_pair[1] - bonds_pair[2];  // upper body
-  observer.start(stepper);
+  return initial_bonds;
+}
+
+// The force of a contact's impulse over the step, in the frame's axes.
+Eigen::Vector2d contact_force(const PersistentContact& contact, const ContactKinematics& frame,
+                              double h) {
+  return (contact.impulse.x() * frame.normal + contact.impulse.y() * frame.tangent) / h;
+}
+
+// The damages (eq. 8) and the friction on the lower body (eq. 9) of a step; Σ β_α per sample
+// disc into adhesion_sum.
+void measure_damage_and_friction(const MoreauJeanStepper& stepper, const WearResult& result,
+                                 int lower, double h, std::vector<double>& adhesion_sum,
+                                 WearMeasures& m) {
+  double beta = 0.0, beta_pair[3] = {0, 0, 0};
+  std::fill(adhesion_sum.begin(), adhesion_sum.end(), 0.0);
+  Eigen::Vector2d lower_force = Eigen::Vector2d::Zero();
+  const auto contacts = stepper.contact_set().contacts();
+  const BodyState& now = stepper.state();
+  for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+    const PersistentContact& contact = contacts[alpha];
+    const ContactKey& key = contact.key;
+    if (contact.bond.bonded_at_start) {
+      beta += contact.bond.adhesion;
+      if (const int pair = sample_pair(now, key); pair >= 0)
+        beta_pair[pair] += contact.bond.adhesion;
+      if (key.a < result.discs) adhesion_sum[key.a] += contact.bond.adhesion;
+      if (key.b < result.discs) adhesion_sum[key.b] += contact.bond.adhesion;
+    }
+    // The force of the lower body on the sample: the friction surface (eq. 9).
+    if (const int partner = partner_of_body(now, key, lower); partner >= 0) {
+      Eigen::Vector2d force = contact_force(contact, stepper.kinematics()[alpha], h);
+      if (partner == key.b) force = -force;  // a is the lower body: the force on the sample
+      lower_force += force;
+    }
+  }
+  m.damage = result.bonds > 0 ? 1.0 - beta / result.bonds : 0.0;
+  double* measures[3] = {&m.damage_matrix, &m.damage_interface, &m.damage_inclusion};
+  const std::array<int, 4>& bonds_pair = result.bonds_per_class;
+  for (int pair = 0; pair < 3; ++pair)
+    *measures[pair] = bonds_pair[pair] > 0 ? 1.0 - beta_pair[pair] / bonds_pair[pair] : 0.0;
+  m.friction = lower_force.y() != 0.0 ? std::abs(lower_force.x() / lower_force.y()) : 0.0;
+}
+
+// The sample discs with all their initial bonds broken (β_i = 0), and their count and area.
+std::vector<char> third_body_discs(const BodyState& now, const InitialBonds& initial_bonds,
+                                   const std::vector<double>& adhesion_sum, double period,
+                                   WearMeasures& m) {
+  const int discs = static_cast<int>(initial_bonds.per_disc.size());
+  std::vector<char> in_third_body(discs, 0);
+  for (int k = 0; k < discs; ++k)
+    if (initial_bonds.per_disc[k] > 0 && adhesion_sum[k] == 0.0) {
+      in_third_body[k] = 1;
+      ++m.third_body;
+      const double radius = now.contactors[k].radius;
+      m.third_body_area += std::numbers::pi * radius * radius;
+    }
+  m.third_body_thickness = m.third_body_area / period;
+  return in_third_body;
+}
+
+// q/p of the first body, the third body and their interface (eq. 10, summed over each set): on
+// disc a the force f = (r_n n + r_t t)/h acts at l = −R_a n from its centre, on disc b −f at
+// l = +R_b n (n points from b to a).
+void measure_stress_ratios(const MoreauJeanStepper& stepper, const std::vector<char>& in_third_body,
+                           double h, WearMeasures& m) {
+  const int discs = static_cast<int>(in_third_body.size());
+  const auto contacts = stepper.contact_set().contacts();
+  const BodyState& now = stepper.state();
+  Eigen::Matrix2d first_sum = Eigen::Matrix2d::Zero(), third_sum = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d interface_sum = Eigen::Matrix2d::Zero();
+  // A side of a contact is third body when it is a sample disc with β_i = 0; walls and the
+  // first bodies' parts are first body.
+  const auto third = [&](int contactor, bool wall) {
+    return !wall && contactor < discs && in_third_body[contactor];
+  };
+  for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+    const ContactKey& key = contacts[alpha].key;
+    const ContactKinematics& frame = stepper.kinematics()[alpha];
+    const Eigen::Vector2d force = contact_force(contacts[alpha], frame, h);
+    const bool across = third(key.a, false) != third(key.b, key.against_wall);
+    const auto add = [&](int contactor, const Eigen::Vector2d& f, const Eigen::Vector2d& l) {
+      if (contactor >= discs) return;  // a first body's part
+      const Eigen::Matrix2d moment = f * l.transpose();
+      (in_third_body[contactor] ? third_sum : first_sum) += moment;
+      if (across) interface_sum += moment;
+    };
+    add(key.a, force, -now.contactors[key.a].radius * frame.normal);
+    if (!key.against_wall) add(key.b, -force, now.contactors[key.b].radius * frame.normal);
+  }
+  m.first_body_qp = deviatoric_ratio(first_sum);
+  m.third_body_qp = deviatoric_ratio(third_sum);
+  m.interface_qp = deviatoric_ratio(interface_sum);
+}
+
+// β_i of eq. 7 per contactor for the snapshots (1 for first-body parts and unbonded discs).
+std::vector<double> contactor_adhesion(std::size_t contactors, const InitialBonds& initial_bonds,
+                                       const std::vector<double>& adhesion_sum) {
+  std::vector<double> adhesion(contactors, 1.0);
+  for (std::size_t k = 0; k < initial_bonds.per_disc.size(); ++k)
+    if (initial_bonds.per_disc[k] > 0) adhesion[k] = adhesion_sum[k] / initial_bonds.per_disc[k];
+  return adhesion;
+}
+
+// Every measure of a step (paper §2.4).
+WearMeasures measure_step(const MoreauJeanStepper& stepper, const StepRecord& record,
+                          const WearParameters& p, const WearBodies& bodies,
+                          const InitialBonds& initial_bonds, const WearResult& result,
+                          std::vector<double>& adhesion_sum) {
   const double h = p.stepping.time_step;
-  std::vector<double> adhesion_sum(result.discs), contactor_adhesion;
+  const BodyState& now = stepper.state();
+  WearMeasures m;
+  m.time = record.time;
+  measure_damage_and_friction(stepper, result, bodies.lower, h, adhesion_sum, m);
+  m.friction_surface_slip = friction_surface_slip(now, stepper.contact_set().contacts(),
+                                                  stepper.kinematics(), bodies.lower, result.discs);
+  const std::vector<char> in_third_body =
+      third_body_discs(now, initial_bonds, adhesion_sum, bodies.period, m);
+  measure_stress_ratios(stepper, in_third_body, h, m);
+  for (const PersistentContact& contact : stepper.contact_set().contacts())
+    if (contact.bond.bonded_at_start)
+      m.decohesion_energy += p.energy * contact.bond.area * (1.0 - contact.bond.adhesion);
+  m.upper_height = now.positions[bodies.upper].y();
+  return m;
+}
+
+void report_step(const SceneObserver& observer, const MoreauJeanStepper& stepper,
+                 const StepRecord& record, const WearMeasures& m) {
+  observer.step(stepper, record,
+                {{"time", m.time},
+                 {"damage", m.damage},
+                 {"damage_matrix", m.damage_matrix},
+                 {"damage_interface", m.damage_interface},
+                 {"damage_inclusion", m.damage_inclusion},
+                 {"friction", m.friction},
+                 {"friction_surface_slip", m.friction_surface_slip},
+                 {"third_body", static_cast<double>(m.third_body)},
+                 {"third_body_area", m.third_body_area},
+                 {"third_body_thickness", m.third_body_thickness},
+                 {"upper_height", m.upper_height},
+                 {"first_body_qp", m.first_body_qp},
+                 {"third_body_qp", m.third_body_qp},
+                 {"interface_qp", m.interface_qp},
+                 {"decohesion_energy", m.decohesion_energy}});
+}
+
+// The shear: the lower body driven at V (reached over -wear_speed_ramp), the measures of each
+// step into result.series and the observer.
+void shear(MoreauJeanStepper& stepper, ContactSolver& solver, const SceneObserver& observer,
+           const WearParameters& p, const WearBodies& bodies, const InitialBonds& initial_bonds,
+           WearResult& result) {
+  const double h = p.stepping.time_step;
+  std::vector<double> adhesion_sum(result.discs);
   for (int step = stepper.steps(); step < p.stepping.steps; ++step) {
-    // V reached over -wear_speed_ramp: a sudden start sends a shear wave of strain V/c through
-    // the sample, which breaks brittle bonds (strain at peak traction √(w/C)/2R̄) far from the
-    // friction surface.
+    // A sudden start sends a shear wave of strain V/c through the sample, which breaks brittle
+    // bonds (strain at peak traction √(w/C)/2R̄) far from the friction surface.
     const double ramp = p.speed_ramp > 0.0 ? std::min(1.0, (step + 1) * h / p.speed_ramp) : 1.0;
-    stepper.state().imposed[lower] = DiscVector(ramp * p.speed, 0.0, 0.0);
+    stepper.state().imposed[bodies.lower] = DiscVector(ramp * p.speed, 0.0, 0.0);
     const StepRecord record = stepper.step(solver);
     accumulate(result.totals, record);
-    WearMeasures m;
-    m.time = record.time;
-    double beta = 0.0, beta_pair[3] = {0, 0, 0};
-    std::fill(adhesion_sum.begin(), adhesion_sum.end(), 0.0);
-    Eigen::Vector2d lower_force = Eigen::Vector2d::Zero();
-    const auto contacts = stepper.contact_set().contacts();
-    const BodyState& now = stepper.state();
-    for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
-      const PersistentContact& contact = contacts[alpha];
-      const ContactKey& key = contact.key;
-      if (contact.bond.bonded_at_start) {
-        beta += contact.bond.adhesion;
-        if (const int pair = sample_pair(key); pair >= 0) beta_pair[pair] += contact.bond.adhesion;
-        if (key.a < result.discs) adhesion_sum[key.a] += contact.bond.adhesion;
-        if (key.b < result.discs) adhesion_sum[key.b] += contact.bond.adhesion;
-      }
-      // The force of the lower body on the sample: the friction surface (eq. 9).
-      if (const int partner = partner_of_body(now, key, lower); partner >= 0) {
-        const ContactKinematics& frame = stepper.kinematics()[alpha];
-        Eigen::Vector2d force =
-            (contact.impulse.x() * frame.normal + contact.impulse.y() * frame.tangent) / h;
-        if (partner == key.b) force = -force;  // a is the lower body: the force on the sample
-        lower_force += force;
-      }
-    }
-    m.damage = result.bonds > 0 ? 1.0 - beta / result.bonds : 0.0;
-    double* measures[3] = {&m.damage_matrix, &m.damage_interface, &m.damage_inclusion};
-    for (int pair = 0; pair < 3; ++pair)
-      *measures[pair] = bonds_pair[pair] > 0 ? 1.0 - beta_pair[pair] / bonds_pair[pair] : 0.0;
-    m.friction = lower_force.y() != 0.0 ? std::abs(lower_force.x() / lower_force.y()) : 0.0;
-    m.friction_surface_slip =
-        friction_surface_slip(now, contacts, stepper.kinematics(), lower, result.discs);
-    std::vector<char> in_third_body(result.discs, 0);
-    for (int k = 0; k < result.discs; ++k)
-      if (initial_bonds[k] > 0 && adhesion_sum[k] == 0.0) {
-        in_third_body[k] = 1;
-        ++m.third_body;
-        const double radius = now.contactors[k].radius;
-        m.third_body_area += std::numbers::pi * radius * radius;
-      }
-    m.third_body_thickness = m.third_body_area / period;
-    // Eq. 10 summed over each set: on disc a the force f = (r_n n + r_t t)/h acts at
-    // l = −R_a n from its centre, on disc b −f at l = +R_b n (n points from b to a).
-    Eigen::Matrix2d first_sum = Eigen::Matrix2d::Zero(), third_sum = Eigen::Matrix2d::Zero();
-    Eigen::Matrix2d interface_sum = Eigen::Matrix2d::Zero();
-    // A side of a contact is third body when it is a sample disc with β_i = 0; walls and the
-    // first bodies' parts are first body.
-    const auto third = [&](int contactor, bool wall) {
-      return !wall && contactor < result.discs && in_third_body[contactor];
-    };
-    for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
-      const ContactKey& key = contacts[alpha].key;
-      const ContactKinematics& frame = stepper.kinematics()[alpha];
-      const Eigen::Vector2d force = (contacts[alpha].impulse.x() * frame.normal +
-                                     contacts[alpha].impulse.y() * frame.tangent) /
-                                    h;
-      const bool across = third(key.a, false) != third(key.b, key.against_wall);
-      const auto add = [&](int contactor, const Eigen::Vector2d& f, const Eigen::Vector2d& l) {
-        if (contactor >= result.discs) return;  // a first body's part
-        const Eigen::Matrix2d moment = f * l.transpose();
-        (in_third_body[contactor] ? third_sum : first_sum) += moment;
-        if (across) interface_sum += moment;
-      };
-      add(key.a, force, -now.contactors[key.a].radius * frame.normal);
-      if (!key.against_wall) add(key.b, -force, now.contactors[key.b].radius * frame.normal);
-    }
-    m.first_body_qp = deviatoric_ratio(first_sum);
-    m.third_body_qp = deviatoric_ratio(third_sum);
-    m.interface_qp = deviatoric_ratio(interface_sum);
-    for (const PersistentContact& contact : contacts)
-      if (contact.bond.bonded_at_start)
-        m.decohesion_energy += p.energy * contact.bond.area * (1.0 - contact.bond.adhesion);
-    m.upper_height = now.positions[upper].y();
+    const WearMeasures m =
+        measure_step(stepper, record, p, bodies, initial_bonds, result, adhesion_sum);
     result.series.push_back(m);
     result.contacts = record.contacts;
-    // β_i of eq. 7 per contactor for the snapshots (1 for first-body parts and unbonded discs).
-    contactor_adhesion.assign(now.contactors.size(), 1.0);
-    for (int k = 0; k < result.discs; ++k)
-      if (initial_bonds[k] > 0) contactor_adhesion[k] = adhesion_sum[k] / initial_bonds[k];
-    observer.field("contactor_adhesion", contactor_adhesion);
-    observer.step(stepper, record,
-                  {{"time", m.time},
-                   {"damage", m.damage},
-                   {"damage_matrix", m.damage_matrix},
-                   {"damage_interface", m.damage_interface},
-                   {"damage_inclusion", m.damage_inclusion},
-                   {"friction", m.friction},
-                   {"friction_surface_slip", m.friction_surface_slip},
-                   {"third_body", static_cast<double>(m.third_body)},
-                   {"third_body_area", m.third_body_area},
-                   {"third_body_thickness", m.third_body_thickness},
-                   {"upper_height", m.upper_height},
-                   {"first_body_qp", m.first_body_qp},
-                   {"third_body_qp", m.third_body_qp},
-                   {"interface_qp", m.interface_qp},
-                   {"decohesion_energy", m.decohesion_energy}});
+    observer.field("contactor_adhesion", contactor_adhesion(stepper.state().contactors.size(),
+                                                            initial_bonds, adhesion_sum));
+    report_step(observer, stepper, record, m);
   }
-  for (int k = 0; k < result.discs; ++k)
-    result.particle_adhesion.push_back(initial_bonds[k] > 0 ? adhesion_sum[k] / initial_bonds[k]
-                                                            : 1.0);
+  const std::vector<double> adhesion =
+      contactor_adhesion(result.discs, initial_bonds, adhesion_sum);
+  result.particle_adhesion.assign(adhesion.begin(), adhesion.end());
+}
+
+}  // namespace
+
+WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
+                          const SceneObserver& observer) {
+  check(given);
+  const WearParameters p = in_scene_units(given);
+  WearResult result;
+  WearBodies bodies = sample_with_phases(deposited_sample(p), p, result);
+  add_first_bodies(bodies, p);
+  const auto table = interaction_table(p);
+  if (p.settle_steps > 0) settle(bodies, p, result);
+
+  MoreauJeanOptions options = wear_stepper_options(p.stepping, p, bodies.period);
+  options.interactions = table;
+  MoreauJeanStepper stepper(std::move(bodies.state), {}, options);
+  result.bonds = stepper.create_bonds(p.bonding_distance);
+  const InitialBonds initial_bonds = count_initial_bonds(stepper, result);
+  observer.start(stepper);
+  shear(stepper, solver, observer, p, bodies, initial_bonds, result);
   return result;
 }
 

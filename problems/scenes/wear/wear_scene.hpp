@@ -1,5 +1,5 @@
 #pragma once
-// The wear case (Champagne, Renouf & Berthier 2014; issue 6): a biphasic sample — a matrix with
+// The wear case (Champagne, Renouf & Berthier 2014): a biphasic sample — a matrix with
 // vertical inclusions — between two rigid first bodies, sheared under a normal load.
 //
 //   upper first body   a clump of discs along the top, bonded to the sample by the cohesive
