@@ -2,7 +2,7 @@
 // Validation scenes of the NSCD time stepper (assembly/moreau_jean.hpp): small scenes with an
 // analytic answer, each a function that runs the scene with the solver given and returns what
 // it measured next to the analytic value. `delassus run -scene NAME` runs them
-// (problems/cli/run_command.cpp); tests/test_dynamics.cpp asserts them.
+// (each file's Scene, problems/scenes/scene.hpp); tests/test_dynamics.cpp asserts them.
 //
 // SI units (m, kg, s). Discs are cylinders of depth t (assembly/disc.hpp), so impulses are N·s.
 // Parameters are the scene's command-line options too: a parameter that is out of range is
@@ -27,7 +27,7 @@ struct SceneStepping {
 };
 
 // One of a scene's own measures of a step (the bond scene's opening, the wear scene's damage):
-// the run command appends it to /scene/<name> of -output (problems/output/run_output.hpp).
+// the run recorder appends it to /scene/<name> of -output (problems/output/run_recorder.hpp).
 struct SceneMeasure {
   const char* name;
   double value;
