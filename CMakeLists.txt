@@ -57,7 +57,10 @@ target_compile_options(delassus_warnings INTERFACE -Wall -Wextra)
 # laws/: per-contact interaction laws; Eigen only, nothing of PETSc or bodies.
 file(GLOB DELASSUS_LAW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/laws/*.cpp)
 add_library(delassus_laws STATIC ${DELASSUS_LAW_SOURCES})
-target_include_directories(delassus_laws PUBLIC ${PROJECT_SOURCE_DIR})
+# Consumers include "laws/…", "solvers/…" from the source tree here and from
+# P/include/delassus once installed (the install section below).
+target_include_directories(delassus_laws PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/delassus>)
 target_link_libraries(delassus_laws PUBLIC Eigen3::Eigen PRIVATE delassus_warnings)
 
 # solvers/: the contact problem, the common error, the solver object; forms/ (the problem
@@ -108,6 +111,83 @@ target_compile_definitions(delassus_problems PRIVATE DELASSUS_TOOLS_DIR="${PROJE
 add_executable(delassus problems/cli/delassus_main.cpp)
 target_link_libraries(delassus PRIVATE delassus_problems delassus_warnings)
 set_target_properties(delassus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# ---- Installation: cmake --install build --prefix P ----------------------------------------
+# P/lib: the five static libraries; P/include/delassus: their headers, in the folders the code
+# includes them by ("solvers/contact_solver.hpp"); P/bin/delassus; P/libexec/delassus: the
+# libhdf5 probe program; P/lib/cmake/Delassus: DelassusConfig.cmake, its version file and the
+# exported targets Delassus::laws, solvers, assembly, files, problems. problems/examples/ are
+# small projects built against such an installation (find_package(Delassus)), not here.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(DELASSUS_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Delassus)
+set(DELASSUS_INSTALL_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/delassus)
+set(DELASSUS_INSTALL_PROBE_DIR ${CMAKE_INSTALL_LIBEXECDIR}/delassus)
+foreach(part laws solvers assembly files problems)
+  set_target_properties(delassus_${part} PROPERTIES EXPORT_NAME ${part})
+endforeach()
+# -Wall -Wextra of our own sources: a private dependency of the static libraries, so it is
+# exported too (as a link-only entry it adds nothing to a consumer's compile flags).
+set_target_properties(delassus_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS delassus_laws delassus_solvers delassus_assembly delassus_files
+                delassus_problems delassus_warnings
+        EXPORT DelassusTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS delassus RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS delassus_hdf5_probe RUNTIME DESTINATION ${DELASSUS_INSTALL_PROBE_DIR})
+# The installed delassus finds the probe from its own folder (problems/files/hdf5_probe.cpp),
+# by a path relative to the prefix, so whatever --prefix is given.
+file(RELATIVE_PATH DELASSUS_PROBE_FROM_PROGRAM_DIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBEXECDIR}/delassus/delassus_hdf5_probe)
+target_compile_definitions(delassus_files PRIVATE
+  DELASSUS_PROBE_FROM_PROGRAM_DIR="${DELASSUS_PROBE_FROM_PROGRAM_DIR}")
+foreach(folder laws solvers assembly problems/files problems/options problems/scenes
+               problems/output)
+  install(DIRECTORY ${folder}/ DESTINATION ${DELASSUS_INSTALL_INCLUDE_DIR}/${folder}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(EXPORT DelassusTargets NAMESPACE Delassus:: DESTINATION ${DELASSUS_INSTALL_CMAKE_DIR})
+# The probe's path for programs built against the installation. A static library cannot know
+# where it was installed (its path to the probe is compiled in when it is built, and
+# `--prefix P` is chosen later), so this source, written when the package is installed, with
+# P as given to `cmake --install`, is compiled into every program that links Delassus::files
+# (DelassusConfig.cmake adds it) and names P's probe; problems/files/hdf5_probe.cpp looks there
+# after DELASSUS_HDF5_PROBE and before the build tree's probe.
+string(CONFIGURE [[
+  set(location "$ENV{DESTDIR}${CMAKE_INSTALL_PREFIX}/@DELASSUS_INSTALL_CMAKE_DIR@/hdf5_probe_location.cpp")
+  message(STATUS "Installing: ${location}")
+  file(WRITE "${location}"
+    "// Written by cmake --install: this installation's libhdf5 probe program\n"
+    "// (problems/files/hdf5_probe.cpp). Weak, so that several targets of one project may\n"
+    "// each compile it.\n"
+    "extern \"C\" __attribute__((weak)) const char delassus_installed_hdf5_probe[] =\n"
+    "    \"${CMAKE_INSTALL_PREFIX}/@DELASSUS_INSTALL_PROBE_DIR@/delassus_hdf5_probe\";\n")
+]] DELASSUS_WRITE_PROBE_LOCATION @ONLY)
+install(CODE "${DELASSUS_WRITE_PROBE_LOCATION}")
+# The config finds again what the exported targets link: the same packages and versions as
+# the dependencies at the top of this file.
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/DelassusConfig.cmake @ONLY CONTENT [[
+# Delassus @PROJECT_VERSION@: find_package(Delassus) gives Delassus::laws, Delassus::solvers,
+# Delassus::assembly, Delassus::files and Delassus::problems (static libraries; each brings
+# the ones it builds on, and PETSc, MPI, HDF5 (Open MPI) and Eigen).
+include(CMakeFindDependencyMacro)
+find_dependency(PkgConfig)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
+find_dependency(MPI COMPONENTS C)
+pkg_check_modules(HDF5_OPENMPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
+find_dependency(Eigen3 3.4 NO_MODULE)
+# Once per directory (a second find_package there must not add the probe's source again).
+if(NOT TARGET Delassus::files)
+  include(${CMAKE_CURRENT_LIST_DIR}/DelassusTargets.cmake)
+  set_property(TARGET Delassus::files APPEND PROPERTY
+    INTERFACE_SOURCES ${CMAKE_CURRENT_LIST_DIR}/hdf5_probe_location.cpp)
+endif()
+]])
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/DelassusConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/DelassusConfig.cmake
+              ${PROJECT_BINARY_DIR}/DelassusConfigVersion.cmake
+        DESTINATION ${DELASSUS_INSTALL_CMAKE_DIR})
+# ---- end of the installation -----------------------------------------------------------------
 
 include(CTest)
 if(BUILD_TESTING)

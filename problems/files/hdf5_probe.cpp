@@ -19,6 +19,10 @@
 #include <thread>
 #include <vector>
 
+// Defined by the source that an installed package's DelassusConfig.cmake compiles into each
+// program linking Delassus::files (CMakeLists.txt, the installation); null elsewhere.
+extern "C" __attribute__((weak)) const char delassus_installed_hdf5_probe[];
+
 namespace delassus {
 
 namespace {
@@ -126,6 +130,30 @@ void judge_probe(pid_t child, const std::string& path, const std::string& what,
                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "); refused");
 }
 
+// The probe program to spawn, or "" for none. DELASSUS_HDF5_PROBE when set (a test names its
+// own). Else the first that is there of: the installed package's, for a program built against
+// it (its config compiles in delassus_installed_hdf5_probe, since a static library cannot know
+// the prefix it is installed to); the one installed beside this program (P/bin/delassus finds
+// P/libexec/delassus/delassus_hdf5_probe); the build tree's, for the build tree's programs.
+std::string probe_program() {
+  if (const char* named = std::getenv("DELASSUS_HDF5_PROBE"))
+    return access(named, X_OK) == 0 ? named : "";
+  std::vector<std::string> candidates;
+  if (delassus_installed_hdf5_probe != nullptr)
+    candidates.emplace_back(delassus_installed_hdf5_probe);
+#ifdef DELASSUS_PROBE_FROM_PROGRAM_DIR
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) candidates.push_back(self.parent_path() / DELASSUS_PROBE_FROM_PROGRAM_DIR);
+#endif
+#ifdef DELASSUS_HDF5_PROBE_PROGRAM
+  candidates.emplace_back(DELASSUS_HDF5_PROBE_PROGRAM);
+#endif
+  for (const std::string& candidate : candidates)
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+  return "";
+}
+
 }  // namespace
 
 void probe_hdf5_file(const std::string& path, std::span<const std::string> names) {
@@ -177,18 +205,15 @@ void probe_hdf5_file_in_child(const std::string& path, const std::string& what,
   // The probe program when it is there: spawned, it shares no pages with this process. A fork
   // would make every page this process writes afterwards a copy-on-write fault, which in the
   // fuzzers (hundreds of MB of shadow and coverage maps) cost 0.1-0.4 s per input.
-  const char* program = std::getenv("DELASSUS_HDF5_PROBE");
-#ifdef DELASSUS_HDF5_PROBE_PROGRAM
-  if (!program) program = DELASSUS_HDF5_PROBE_PROGRAM;
-#endif
-  if (program && access(program, X_OK) == 0) {
+  const std::string program = probe_program();
+  if (!program.empty()) {
     std::vector<std::string> arguments = {program, path};
     arguments.insert(arguments.end(), names.begin(), names.end());
     std::vector<char*> argv;
     for (std::string& argument : arguments) argv.push_back(argument.data());
     argv.push_back(nullptr);
     pid_t child = 0;
-    if (posix_spawn(&child, program, nullptr, nullptr, argv.data(), environ) == 0) {
+    if (posix_spawn(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) == 0) {
       judge_probe(child, path, what, bytes);
       return;
     }
