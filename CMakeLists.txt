@@ -134,6 +134,10 @@ install(TARGETS delassus_laws delassus_solvers delassus_assembly delassus_files
         EXPORT DelassusTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS delassus RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS delassus_hdf5_probe RUNTIME DESTINATION ${DELASSUS_INSTALL_PROBE_DIR})
+# The wear scene's figure script and the run-file reader it imports; the installed delassus
+# looks for them in ../share/delassus/tools beside its own folder (wear_registration.cpp).
+install(FILES tools/plot_wear.py tools/wear_run_file.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/delassus/tools)
 # The installed delassus finds the probe from its own folder (problems/files/hdf5_probe.cpp),
 # by a path relative to the prefix, so whatever --prefix is given.
 file(RELATIVE_PATH DELASSUS_PROBE_FROM_PROGRAM_DIR ${CMAKE_INSTALL_FULL_BINDIR}

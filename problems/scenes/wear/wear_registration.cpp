@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 
 namespace delassus {
@@ -59,11 +60,24 @@ std::vector<SceneOption> wear_options(WearParameters& wear) {
 // PREFIX-damage.png and PREFIX-particles.png beside RUN.h5 (PREFIX = RUN without .h5), by
 // tools/plot_wear.py. A figure that cannot be drawn does not undo the run: it says so and how
 // to draw it again.
+// The folder of plot_wear.py: an installed delassus (P/bin) has it in P/share/delassus/tools;
+// a program of the build tree takes the source tree's tools/.
+std::string figure_tools_directory() {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        self.parent_path() / ".." / "share" / "delassus" / "tools";
+    if (std::filesystem::exists(installed / "plot_wear.py", error)) return installed.string();
+  }
+  return DELASSUS_TOOLS_DIR;
+}
+
 void draw_wear_figures(const std::string& output) {
   std::string prefix = output;
   if (prefix.size() > 3 && prefix.compare(prefix.size() - 3, 3, ".h5") == 0)
     prefix.resize(prefix.size() - 3);
-  const std::string command = std::string("/usr/bin/python3 '") + DELASSUS_TOOLS_DIR +
+  const std::string command = std::string("/usr/bin/python3 '") + figure_tools_directory() +
                               "/plot_wear.py' '" + output + "' '" + prefix + "'";
   std::fflush(stdout);
   if (std::system(command.c_str()) != 0)
