@@ -1,6 +1,7 @@
 #include "laws/cohesive_contact_law.hpp"
 
 #include "laws/coulomb_cone.hpp"
+#include "laws/law_registry.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -97,5 +98,36 @@ std::optional<LcpForm> CohesiveContactLaw2D::do_lcp_form(double mu) const {
   if (form) form->impulse_offset = Eigen::Vector2d(-shift_, 0.0);
   return form;
 }
+
+// Registration (laws/law_registry.hpp): the parameters, then the step.
+namespace {
+
+constexpr std::string_view cohesive_contact_fields[] = {
+    "force",      // γ, N
+    "distance",   // d_w, m
+    "friction",   // μ
+    "time_step",  // h, s
+};
+
+std::shared_ptr<const InteractionLaw> cohesive_contact_from(std::span<const double> values) {
+  const CohesiveContactParameters parameters{
+      .force = values[0], .distance = values[1], .friction = values[2]};
+  return std::make_shared<const CohesiveContactLaw2D>(parameters, values[3]);
+}
+
+std::vector<double> cohesive_contact_record(const InteractionLaw& law) {
+  const auto& cohesive = recorded_as<CohesiveContactLaw2D>(law);
+  const CohesiveContactParameters& p = cohesive.parameters();
+  return {p.force, p.distance, p.friction, cohesive.time_step()};
+}
+
+}  // namespace
+
+extern const LawRegistration cohesive_contact_2d_law = {
+    .name = CohesiveContactLaw2D::law_name,
+    .fields = cohesive_contact_fields,
+    .create = cohesive_contact_from,
+    .record = cohesive_contact_record,
+};
 
 }  // namespace delassus

@@ -45,7 +45,8 @@ class CohesiveContactLaw2D final : public InteractionLaw {
  public:
   // The impulse shift is γ h. Validates the parameters and h > 0 (std::invalid_argument).
   CohesiveContactLaw2D(const CohesiveContactParameters& parameters, double time_step);
-  std::string_view name() const override { return "cohesive_contact_2d"; }
+  static constexpr std::string_view law_name = "cohesive_contact_2d";
+  std::string_view name() const override { return law_name; }
 
   // μ must be finite, ≥ 0 and equal to parameters().friction.
   void check_friction_coefficient(double mu) const override;

@@ -1,6 +1,7 @@
 #include "laws/cohesive_zone_law.hpp"
 
 #include "laws/coulomb_cone.hpp"
+#include "laws/law_registry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,8 +55,8 @@ void CohesiveBondStep::validate() const {
   require(finite(adhesion) && adhesion >= 0.0 && adhesion <= 1.0, "adhesion", adhesion,
           "in [0, 1]");
   require(finite(area) && area > 0.0, "area", area, "finite and > 0 (m^2)");
-  require(finite(predicted_jump(0)), "predicted_jump normal", predicted_jump(0), "finite");
-  require(finite(predicted_jump(1)), "predicted_jump tangential", predicted_jump(1), "finite");
+  require(finite(predicted_jump(0)), "predicted_jump_normal", predicted_jump(0), "finite");
+  require(finite(predicted_jump(1)), "predicted_jump_tangential", predicted_jump(1), "finite");
   require(finite(jump_rate) && jump_rate >= 0.0, "jump_rate", jump_rate, "finite and >= 0 (s)");
   require(finite(time_step) && time_step > 0.0, "time_step", time_step, "finite and > 0 (s)");
 }
@@ -301,5 +302,56 @@ void CohesiveZoneLaw2D::do_fischer_burmeister(const double* impulse, const doubl
   RowMajorMap a(jacobian_impulse), b(jacobian_velocity);
   b += a * branch(normal_active(u)).stiffness.asDiagonal();
 }
+
+// Registration (laws/law_registry.hpp): the parameters, then the frozen step of the bond.
+namespace {
+
+constexpr std::string_view cohesive_zone_fields[] = {
+    "normal_stiffness",           // C_n, Pa/m
+    "tangential_stiffness",       // C_t, Pa/m
+    "decohesion_energy",          // w, J/m²
+    "viscosity",                  // b, J·s/m²
+    "friction",                   // μ
+    "breaking_adhesion",          // β below which the bond is broken
+    "adhesion",                   // β at the start of the step
+    "area",                       // S, m²
+    "predicted_jump_normal",      // δ_predicted,n, m
+    "predicted_jump_tangential",  // δ_predicted,t, m
+    "jump_rate",                  // θ h, s
+    "time_step",                  // h, s
+};
+
+std::shared_ptr<const InteractionLaw> cohesive_zone_from(std::span<const double> values) {
+  const CohesiveZoneParameters parameters{.normal_stiffness = values[0],
+                                          .tangential_stiffness = values[1],
+                                          .decohesion_energy = values[2],
+                                          .viscosity = values[3],
+                                          .friction = values[4],
+                                          .breaking_adhesion = values[5]};
+  const CohesiveBondStep step{.adhesion = values[6],
+                              .area = values[7],
+                              .predicted_jump = Eigen::Vector2d(values[8], values[9]),
+                              .jump_rate = values[10],
+                              .time_step = values[11]};
+  return std::make_shared<const CohesiveZoneLaw2D>(parameters, step);
+}
+
+std::vector<double> cohesive_zone_record(const InteractionLaw& law) {
+  const auto& bond = recorded_as<CohesiveZoneLaw2D>(law);
+  const CohesiveZoneParameters& p = bond.parameters();
+  const CohesiveBondStep& s = bond.step();
+  return {p.normal_stiffness,  p.tangential_stiffness, p.decohesion_energy, p.viscosity,
+          p.friction,          p.breaking_adhesion,    s.adhesion,          s.area,
+          s.predicted_jump(0), s.predicted_jump(1),    s.jump_rate,         s.time_step};
+}
+
+}  // namespace
+
+extern const LawRegistration cohesive_zone_2d_law = {
+    .name = CohesiveZoneLaw2D::law_name,
+    .fields = cohesive_zone_fields,
+    .create = cohesive_zone_from,
+    .record = cohesive_zone_record,
+};
 
 }  // namespace delassus

@@ -125,7 +125,8 @@ class CohesiveZoneLaw2D final : public InteractionLaw {
  public:
   // Validates both arguments (std::invalid_argument).
   CohesiveZoneLaw2D(const CohesiveZoneParameters& parameters, const CohesiveBondStep& step);
-  std::string_view name() const override { return "cohesive_zone_2d"; }
+  static constexpr std::string_view law_name = "cohesive_zone_2d";
+  std::string_view name() const override { return law_name; }
 
   // μ must be finite, ≥ 0 and equal to parameters().friction.
   void check_friction_coefficient(double mu) const override;

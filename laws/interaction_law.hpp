@@ -9,6 +9,9 @@
 //
 // Non-virtual interface (as Drake's SapConstraint): the public functions are the contract, the
 // protected `do_…` functions are what a law implements.
+//
+// Writing a law to a file and reading it back is not part of this interface: a law that files
+// must hold registers itself (laws/law_registry.hpp), and its record is taken there.
 
 #include <Eigen/Dense>
 

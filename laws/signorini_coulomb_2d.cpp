@@ -2,6 +2,7 @@
 
 #include "laws/coulomb_cone.hpp"
 #include "laws/fischer_burmeister.hpp"
+#include "laws/law_registry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -241,5 +242,13 @@ void SignoriniCoulomb2D::do_fischer_burmeister(const double* impulse, const doub
   jacobian_r = a;
   jacobian_u = b;
 }
+
+// Registration (laws/law_registry.hpp). No fields: μ is the problem's, per contact.
+extern const LawRegistration signorini_coulomb_2d_law = {
+    .name = SignoriniCoulomb2D::law_name,
+    .fields = {},
+    .create = shared_stateless_law<SignoriniCoulomb2D>,
+    .record = record_stateless_law<SignoriniCoulomb2D>,
+};
 
 }  // namespace delassus

@@ -12,7 +12,8 @@ namespace delassus {
 class SignoriniCoulomb2D final : public InteractionLaw {
  public:
   SignoriniCoulomb2D() : InteractionLaw(2) {}
-  std::string_view name() const override { return "signorini_coulomb_2d"; }
+  static constexpr std::string_view law_name = "signorini_coulomb_2d";
+  std::string_view name() const override { return law_name; }
 
  protected:
   LocalSolveResult do_solve_local(const double* delassus_block, const double* free_velocity,

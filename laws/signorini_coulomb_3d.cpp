@@ -2,6 +2,7 @@
 
 #include "laws/coulomb_cone.hpp"
 #include "laws/fischer_burmeister.hpp"
+#include "laws/law_registry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -468,5 +469,13 @@ void SignoriniCoulomb3D::do_fischer_burmeister(const double* impulse, const doub
   jacobian_r = a;
   jacobian_u = b;
 }
+
+// Registration (laws/law_registry.hpp). No fields: μ is the problem's, per contact.
+extern const LawRegistration signorini_coulomb_3d_law = {
+    .name = SignoriniCoulomb3D::law_name,
+    .fields = {},
+    .create = shared_stateless_law<SignoriniCoulomb3D>,
+    .record = record_stateless_law<SignoriniCoulomb3D>,
+};
 
 }  // namespace delassus

@@ -13,7 +13,8 @@ namespace delassus {
 class SignoriniCoulomb3D final : public InteractionLaw {
  public:
   SignoriniCoulomb3D() : InteractionLaw(3) {}
-  std::string_view name() const override { return "signorini_coulomb_3d"; }
+  static constexpr std::string_view law_name = "signorini_coulomb_3d";
+  std::string_view name() const override { return law_name; }
 
  protected:
   LocalSolveResult do_solve_local(const double* delassus_block, const double* free_velocity,

@@ -871,7 +871,7 @@ TEST_CASE("fclib refuses /delassus_laws defects by name", "[fclib][laws]") {
   }
   SECTION("a value the law refuses") {
     raw.law_values = {-0.5, 0.1, 0.7, 0.01};
-    culprit = "/delassus_laws law 1 (cohesive_contact_2d): force = -0.5";
+    culprit = "/delassus_laws law 1: law 'cohesive_contact_2d': force = -0.5";
   }
   SECTION("law index out of range") {
     raw.law_index = {0, 2};

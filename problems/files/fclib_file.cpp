@@ -629,8 +629,8 @@ std::optional<RecordedLaws> read_laws(const FclibReader& file, std::int64_t cont
     try {
       recorded.laws.push_back(law_from_record(name, std::span(values).subspan(offset, length)));
     } catch (const std::invalid_argument& refused) {
-      file.fail(laws_datasets.group + " law " + str(static_cast<std::int64_t>(k)) + " (" + name +
-                "): " + refused.what());
+      file.fail(laws_datasets.group + " law " + str(static_cast<std::int64_t>(k)) + ": " +
+                refused.what());
     }
     offset += length;
   }

@@ -10,13 +10,15 @@
 // Laws other than Signorini–Coulomb (DESIGN.md "Files") go in an extension group that fclib
 // readers (Siconos) ignore, written only when the problem has such a law:
 //   /delassus_laws/format_version  1
-//   /delassus_laws/law_names       the names of laws/law_record.hpp, separated by spaces
+//   /delassus_laws/law_names       the registered law names (laws/law_registry.hpp), by spaces
 //   /delassus_laws/count           L, the size of the law table
 //   /delassus_laws/kind            L integers, each law's index into law_names
 //   /delassus_laws/values          each law's record values (laws/law_record.hpp), in table order
 //   /delassus_laws/law_index       one integer per contact, its law in the table (0 … L − 1)
 // so a problem dumped from a run (the wear case's bonds and cohesive contacts) reloads with the
 // laws it was solved with; without the group every contact is Signorini–Coulomb with its μ.
+// Kinds are looked up by the file's own names, so a file stays readable whatever order or
+// number of laws the registry has when it is read.
 
 #include "solvers/contact_problem.hpp"
 
@@ -49,7 +51,8 @@ std::vector<FclibSolution> read_fclib_guesses(const std::string& path);
 FclibSolution fclib_solution(const ContactProblem& problem, Vec impulse);
 
 // Writes `problem` (and `solution`, if given) as a new fclib local file at `path`, with its laws
-// when they are not all Signorini–Coulomb (Error for a law laws/law_record.hpp cannot record).
+// when they are not all Signorini–Coulomb (Error for a law that is not registered,
+// laws/law_registry.hpp).
 // The file is written under a temporary name and renamed at the end, so a failure leaves no
 // half file.
 void write_fclib_problem(const std::string& path, const ContactProblem& problem,
