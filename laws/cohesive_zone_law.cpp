@@ -25,6 +25,10 @@ using RowMajorMap = Eigen::Map<RowMajorMatrix>;
 // cond(I + W K) ε.
 constexpr double kTolerance = 1e-11;
 
+// A branch's δ_end,n may have the wrong sign by this much relative to the terms it sums (the
+// rounding of δ_pred,n + θh u_n) and still count as the sign its branch assumed.
+constexpr double kOpeningRounding = 1e-12;
+
 void require(bool ok, const char* name, double value, const char* allowed) {
   if (!ok)
     throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) +
@@ -191,7 +195,7 @@ LocalSolveResult CohesiveZoneLaw2D::do_solve_local(const double* delassus_block,
     const Vector u = w * candidate + q;
     const double opening = jump_at_end(u)(0);
     const double opening_rounding =
-        1e-12 * (std::abs(step_.predicted_jump(0)) + step_.jump_rate * std::abs(u(0)));
+        kOpeningRounding * (std::abs(step_.predicted_jump(0)) + step_.jump_rate * std::abs(u(0)));
     if (active ? opening < -opening_rounding : opening > opening_rounding) continue;
     const Branch actual = branch(normal_active(u));
     const Vector spring = actual.constant.cwiseAbs() + actual.stiffness.cwiseProduct(u.cwiseAbs());

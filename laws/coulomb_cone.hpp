@@ -106,8 +106,10 @@ std::optional<Vector<Dim>> nearest_point_on_line(const Vector<Dim>& p, const Vec
   double roots[2];
   int count = 0;
   double discriminant = b * b - a * c;
-  // A tangent line (e.g. any line with μ = 0) has discriminant 0 up to rounding.
-  if (discriminant < 0.0 && discriminant >= -1e-12 * (b * b + std::abs(a * c))) discriminant = 0;
+  // A tangent line (e.g. any line with μ = 0) has discriminant 0 up to this relative rounding.
+  constexpr double kTangentRounding = 1e-12;
+  if (discriminant < 0.0 && discriminant >= -kTangentRounding * (b * b + std::abs(a * c)))
+    discriminant = 0;
   if (discriminant >= 0.0) {
     // Stable roots: k = −(b + sign(b)√Δ), t₁ = k/a, t₂ = c/k (no cancellation).
     const double k = -(b + std::copysign(std::sqrt(discriminant), b));

@@ -245,11 +245,14 @@ int sliding_angles(const SlidingEquation& equation, double (&angles)[kMaxAngles]
 
 // NSGS calls the local solve again and again with slowly changing data: from the slip angle of
 // the start value, a few Newton steps on g usually land on a root at a fraction of the scan's
-// cost (measured: 0.27 µs instead of 1.7 µs per solve). Any root reached is checked like the
-// scan's; a miss only costs the scan.
+// cost. Any root reached is checked like the scan's; a miss only costs the scan.
 std::optional<Vector> warm_sliding_impulse(const SlidingEquation& equation, const Vector& start,
                                            int& evaluations) {
   constexpr int kWarmIterations = 6;
+  // A Newton step longer than this (radians) means the start angle is not near a root.
+  constexpr double kMaxWarmStep = 0.5;
+  // Converged when the step is a few ulps of θ.
+  constexpr double kWarmStepUlps = 4.0;
   if (!(start(0) > 0.0) || (start(1) == 0.0 && start(2) == 0.0)) return std::nullopt;
   double theta = std::atan2(-start(2), -start(1));  // r_t = −μ r_n e
   for (int iteration = 0; iteration < kWarmIterations; ++iteration) {
@@ -258,9 +261,10 @@ std::optional<Vector> warm_sliding_impulse(const SlidingEquation& equation, cons
     if (!(slope != 0.0)) return std::nullopt;
     const double step = equation.value(c, s) / slope;
     evaluations += 2;
-    if (!std::isfinite(step) || std::abs(step) > 0.5) return std::nullopt;  // not near a root
+    if (!std::isfinite(step) || std::abs(step) > kMaxWarmStep) return std::nullopt;
     theta -= step;
-    if (std::abs(step) <= 4.0 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(theta)))
+    if (std::abs(step) <=
+        kWarmStepUlps * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(theta)))
       return equation.impulse(theta);
   }
   return std::nullopt;
