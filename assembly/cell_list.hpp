@@ -47,6 +47,29 @@ class CellList {
   int cells_y() const { return cells_y_; }
 
  private:
+  // The grid's corner (the discs' lowest x and y), its cells' height and width.
+  struct Grid {
+    Eigen::Vector2d low;
+    double cell = 0.0;
+    double width_x = 0.0;
+  };
+  // At most kCellsPerDisc N + kExtraCells cells; enlarged by kEnlargementMargin per try.
+  static constexpr long kCellsPerDisc = 4;
+  static constexpr long kExtraCells = 64;
+  static constexpr double kEnlargementMargin = 1.01;
+  static constexpr int kMinPeriodicCells = 3;
+
+  // cells_x_, cells_y_ and the grid for these discs.
+  Grid choose_grid(std::span<const Eigen::Vector2d> centres, std::span<const double> radii,
+                   double alert_distance, std::optional<double> period);
+  // cell_of_, cell_start_ and members_ (the discs of each cell, by counting sort).
+  void bin_discs(std::span<const Eigen::Vector2d> centres, const Grid& grid,
+                 std::optional<double> period);
+  // The pairs (a, b > a) within the alert distance in a's 3 × 3 stencil, sorted by b.
+  void add_partners(int a, std::span<const Eigen::Vector2d> centres, std::span<const double> radii,
+                    double alert_distance, std::optional<double> period,
+                    std::vector<DiscPair>& pairs);
+
   int cells_x_ = 0;
   int cells_y_ = 0;
   // Workspace kept between calls, so a step allocates nothing once sizes settle.

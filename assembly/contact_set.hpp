@@ -7,9 +7,9 @@
 // pair that leaves and comes back is a new contact with a new id.
 //
 // The internal state is what the next step starts from: the last impulse r (the warm start of
-// the solver), the number of steps the contact has lived, and its bond (β, δ, S) if it has one.
-// A bonded pair stays in the set at any distance until its bond breaks (the stepper keeps its
-// key), so the cohesive zone is never truncated by the alert distance.
+// the solver), the number of steps the contact has lived, and its internal variables (a bond's
+// β, δ, S: assembly/cohesive_zone_bond.hpp). A bonded pair stays in the set at any distance until
+// its bond breaks (the stepper keeps its key), so a bond is never cut off by the alert distance.
 //
 // Keys are kept sorted (disc–disc pairs before disc–wall ones, then by a, b, image), so the
 // order of contacts — hence W's block rows — depends only on which pairs are in the set, and an
@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <compare>
 #include <cstdint>
 #include <span>
@@ -32,23 +33,17 @@ struct ContactKey {
   auto operator<=>(const ContactKey&) const = default;
 };
 
-// The cohesive zone bond of a contact (laws/cohesive_zone_law.hpp): created at t = 0 between
-// pairs within the bonding distance, alive while β > 0, never re-formed once broken.
-struct Bond {
-  double adhesion = 0.0;         // β; 0: no bond (never bonded, or broken)
-  double initial_gap = 0.0;      // g₀ at bonding: the normal jump is δ_n = g − g₀, m
-  double tangential_jump = 0.0;  // δ_t, m
-  double area = 0.0;             // S, m²
-  bool bonded_at_start = false;  // counts in n⁰ of the paper's damage measures (eq. 7, 8)
-  bool active() const { return adhesion > 0.0; }
-};
+// The internal variables of a contact: numbers whose meaning the behaviour of its pair of phases
+// documents (assembly/pair_behaviour.hpp), zero when the contact enters the set.
+inline constexpr int kMaxInternalVariables = 8;
+using InternalVariables = std::array<double, kMaxInternalVariables>;
 
 struct PersistentContact {
   ContactKey key;
   std::uint64_t id = 0;                               // unique over the set's life
   Eigen::Vector2d impulse = Eigen::Vector2d::Zero();  // r = (r_n, r_t) of the last step
   int age = 0;                                        // steps solved with this contact
-  Bond bond;
+  InternalVariables internal{};
 };
 
 class ContactSet {

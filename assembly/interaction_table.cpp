@@ -30,8 +30,14 @@ void InteractionTable::set(int phase_a, int phase_b, const PairInteraction& inte
     if (!(interaction.friction >= 0.0) || !std::isfinite(interaction.friction))
       throw std::invalid_argument("friction = " + std::to_string(interaction.friction) +
                                   " is not allowed; must be finite and >= 0");
-    if (interaction.bond) interaction.bond->validate();
-    if (interaction.cohesion) interaction.cohesion->validate();
+    if (interaction.behaviour) {
+      interaction.behaviour->validate();
+      if (interaction.behaviour->internal_variables() > kMaxInternalVariables)
+        throw std::invalid_argument(std::string(interaction.behaviour->name()) + " needs " +
+                                    std::to_string(interaction.behaviour->internal_variables()) +
+                                    " internal variables; a contact has " +
+                                    std::to_string(kMaxInternalVariables));
+    }
   } catch (const std::invalid_argument& refused) {
     throw Error(std::string("interaction of phases ") + pair + ": " + refused.what());
   }

@@ -2,30 +2,29 @@
 // The interaction laws of a scene, chosen per pair of phases (DESIGN.md "persistent contact set
 // (id, pair, law, internal state)"; paper §2.2 and Table 1): every contactor and every wall has
 // a phase (an index: matrix, inclusion, upper body, …), and an unordered pair of phases gets
-//   - friction: μ of Signorini–Coulomb between them (laws/signorini_coulomb_2d.hpp);
-//   - bond (optional): the cohesive zone parameters of the bonds created between them at t = 0
-//     (MoreauJeanStepper::create_bonds; laws/cohesive_zone_law.hpp);
-//   - cohesion (optional): the cohesive contact law of unbonded contacts — never bonded, or
-//     whose bond broke (the third body) — applied while the gap is ≤ d_w
-//     (laws/cohesive_contact_law.hpp); otherwise Signorini–Coulomb with `friction`.
-// Pairs not set get the default entry (Signorini–Coulomb with the default μ, no bond, no
-// cohesion).
+//   - friction: μ of Signorini–Coulomb between them (laws/signorini_coulomb_2d.hpp), for the
+//     contacts its behaviour leaves to Signorini–Coulomb;
+//   - behaviour (optional): what the pair does at its contacts (assembly/pair_behaviour.hpp):
+//     e.g. a cohesive zone bond (assembly/cohesive_zone_bond.hpp), a cohesive contact
+//     (assembly/cohesive_contact.hpp), or a bond that leaves a cohesive contact when it breaks.
+// Pairs not set get the default entry (Signorini–Coulomb with the default μ, no behaviour).
 //
 // The bond's area S (DESIGN.md, law 3): LMGC90's 2D choice, the effective radius
 // R_a R_b / (R_a + R_b), times the out-of-plane depth t; against a wall (R_b → ∞) it is R_a t.
 
-#include "laws/cohesive_contact_law.hpp"
-#include "laws/cohesive_zone_law.hpp"
+#include "assembly/pair_behaviour.hpp"
+// The behaviours of this project, for the scenes that build tables from them.
+#include "assembly/cohesive_contact.hpp"
+#include "assembly/cohesive_zone_bond.hpp"
 
-#include <optional>
+#include <memory>
 #include <vector>
 
 namespace delassus {
 
 struct PairInteraction {
   double friction = 0.0;
-  std::optional<CohesiveZoneParameters> bond;
-  std::optional<CohesiveContactParameters> cohesion;
+  std::shared_ptr<const PairBehaviour> behaviour;  // null: Signorini–Coulomb everywhere
 };
 
 class InteractionTable {
@@ -37,8 +36,9 @@ class InteractionTable {
   int phases() const { return phases_; }
   double depth() const { return depth_; }
 
-  // Sets the pair (a, b) = (b, a). Throws Error for a phase out of range or parameters the laws
-  // refuse (naming the pair and the parameter).
+  // Sets the pair (a, b) = (b, a). Throws Error for a phase out of range, parameters the
+  // behaviour refuses (naming the pair and the parameter) or a behaviour with more internal
+  // variables than a contact has.
   void set(int phase_a, int phase_b, const PairInteraction& interaction);
   const PairInteraction& get(int phase_a, int phase_b) const {
     return pairs_[index(phase_a, phase_b)];

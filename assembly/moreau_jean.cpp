@@ -15,6 +15,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Every problem of the stepper is 2D: (normal, tangent) per contact.
+constexpr int kProblemDimension = 2;
+
+// How far from 1 a wall normal's squared norm may be.
+constexpr double kUnitNormalTolerance = 1e-12;
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -31,7 +37,7 @@ OwnedVec create_sequential_vector(PetscInt size) {
   OwnedVec vector;
   DELASSUS_PETSC(VecCreate(PETSC_COMM_SELF, vector.receive()));
   DELASSUS_PETSC(VecSetSizes(vector, size, size));
-  DELASSUS_PETSC(VecSetBlockSize(vector, 2));
+  DELASSUS_PETSC(VecSetBlockSize(vector, kProblemDimension));
   DELASSUS_PETSC(VecSetType(vector, VECSEQ));
   return vector;
 }
@@ -69,7 +75,8 @@ MoreauJeanStepper::MoreauJeanStepper(BodyState state, std::vector<Wall> walls,
     throw Error("friction coefficients must be finite and >= 0");
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
-    if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= 1e-12) || !wall.point.allFinite())
+    if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= kUnitNormalTolerance) ||
+        !wall.point.allFinite())
       throw Error("wall " + std::to_string(w) + " needs a finite point and a unit normal");
     if (wall.body < -1 || wall.body >= state_.bodies())
       throw Error("wall " + std::to_string(w) + " is carried by body " + std::to_string(wall.body) +
@@ -139,7 +146,9 @@ void MoreauJeanStepper::detect(StepRecord& record) {
   // Bonded pairs stay contacts at any distance until the bond breaks.
   bonded_keys_.clear();
   for (const PersistentContact& contact : contacts_.contacts())
-    if (contact.bond.active()) bonded_keys_.push_back(contact.key);
+    if (const PairBehaviour* behaviour = behaviour_of(contact.key);
+        behaviour && behaviour->bonded(contact.internal))
+      bonded_keys_.push_back(contact.key);
   if (!bonded_keys_.empty()) {
     std::vector<ContactKey> merged;
     merged.reserve(keys_.size() + bonded_keys_.size());
@@ -156,6 +165,14 @@ void MoreauJeanStepper::detect(StepRecord& record) {
 }
 
 void MoreauJeanStepper::assemble(StepRecord& record) {
+  predict_bodies();
+  contact_frames();
+  if (contacts_.size() == 0) return;
+  if (options_.interactions) choose_laws();
+  fill_problem_operators(record);
+}
+
+void MoreauJeanStepper::predict_bodies() {
   const int bodies = state_.bodies();
   const double h = options_.time_step;
   predicted_.resize(bodies);
@@ -170,11 +187,15 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
     inverse_masses_[k] = effective_inverse_mass(state_, k);
     free_velocities_[k] = free_velocity(state_, k, h);
   }
-  const auto predicted_centre = [&](int contactor) -> Eigen::Vector2d {
-    const Contactor& part = state_.contactors[contactor];
-    if (part.offset.isZero()) return predicted_[part.body];
-    return predicted_[part.body] + rotated(part.offset, predicted_angles_[part.body]);
-  };
+}
+
+Eigen::Vector2d MoreauJeanStepper::predicted_centre(int contactor) const {
+  const Contactor& part = state_.contactors[contactor];
+  if (part.offset.isZero()) return predicted_[part.body];
+  return predicted_[part.body] + rotated(part.offset, predicted_angles_[part.body]);
+}
+
+void MoreauJeanStepper::contact_frames() {
   const auto contacts = contacts_.contacts();
   const std::size_t count = contacts.size();
   kinematics_.resize(count);
@@ -221,13 +242,14 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
     jacobian.block_b = kinematics_[alpha].block_b;
     gaps_[alpha] = kinematics_[alpha].gap;
   }
-  if (count == 0) return;
-  if (options_.interactions) choose_laws();
-  const auto size = static_cast<PetscInt>(2 * count);
+}
+
+void MoreauJeanStepper::fill_problem_operators(StepRecord& record) {
+  const auto size = static_cast<PetscInt>(kProblemDimension * contacts_.size());
   record.pattern_reused = pattern_valid_;
   if (!pattern_valid_) {
     if (!options_.matrix_free_delassus) {
-      assembly_ = std::make_unique<DelassusAssembly>(bodies, jacobians_);
+      assembly_ = std::make_unique<DelassusAssembly>(state_.bodies(), jacobians_);
       delassus_ = assembly_->create_matrix();
     }
     free_velocity_ = create_sequential_vector(size);
@@ -240,76 +262,111 @@ void MoreauJeanStepper::assemble(StepRecord& record) {
     delassus_ = create_matrix_free_delassus(factors_);
   else
     assembly_->fill(delassus_, inverse_masses_, jacobians_);
-  fill_contact_free_velocity(free_velocity_, jacobians_, gaps_, free_velocities_, h);
+  fill_contact_free_velocity(free_velocity_, jacobians_, gaps_, free_velocities_,
+                             options_.time_step);
+}
+
+const PairBehaviour* MoreauJeanStepper::behaviour_of(const ContactKey& key) const {
+  if (!options_.interactions) return nullptr;
+  return options_.interactions->get(phase_pair(key).first, phase_pair(key).second).behaviour.get();
+}
+
+std::pair<int, int> MoreauJeanStepper::phase_pair(const ContactKey& key) const {
+  const int phase_a = state_.contactors[key.a].phase;
+  const int phase_b = key.against_wall ? walls_[key.b].phase : state_.contactors[key.b].phase;
+  return {phase_a, phase_b};
+}
+
+ContactStep MoreauJeanStepper::contact_step(std::size_t alpha) {
+  ContactStep step;
+  step.gap = gaps_[alpha];
+  step.time_step = options_.time_step;
+  step.theta = options_.theta;
+  step.jacobian = &jacobians_[alpha];
+  step.velocities = state_.velocities;
+  return step;
 }
 
 void MoreauJeanStepper::choose_laws() {
   const InteractionTable& table = *options_.interactions;
-  const double h = options_.time_step;
-  const double theta = options_.theta;
   const auto contacts = contacts_.contacts();
   const std::size_t count = contacts.size();
-  laws_.assign(1, ContactProblem::signorini_coulomb(2));
+  laws_.assign(1, ContactProblem::signorini_coulomb(kProblemDimension));
   law_index_.assign(count, 0);
-  bond_laws_.assign(count, nullptr);
-  cohesion_law_of_pair_.assign(static_cast<std::size_t>(table.phases()) * table.phases(), -1);
+  behaviours_.assign(count, nullptr);
+  updates_state_.assign(count, 0);
+  const std::size_t pairs = static_cast<std::size_t>(table.phases()) * table.phases();
+  pair_laws_.assign(pairs, nullptr);
+  pair_law_index_.assign(pairs, -1);
   for (std::size_t alpha = 0; alpha < count; ++alpha) {
-    const ContactKey& key = contacts[alpha].key;
-    const int phase_a = state_.contactors[key.a].phase;
-    const int phase_b = key.against_wall ? walls_[key.b].phase : state_.contactors[key.b].phase;
+    const auto [phase_a, phase_b] = phase_pair(contacts[alpha].key);
     const PairInteraction& pair = table.get(phase_a, phase_b);
-    const Bond& bond = contacts[alpha].bond;
-    const double gap = gaps_[alpha];
     friction_[alpha] = pair.friction;
-    if (bond.active() && pair.bond) {
-      // δ_end = δ + h (θ u + (1 − θ) u⁻): the normal part from the gap at the predicted
-      // configuration (g* − g₀, less θ g*⁺ because u here is the shifted ũ_n = u_n + g*⁺/h),
-      // the tangential part accumulated from u⁻, the relative velocity at the step's start.
-      const ContactJacobian& jacobian = jacobians_[alpha];
-      Eigen::Vector2d start_velocity = jacobian.block_a * state_.velocities[jacobian.body_a];
-      if (jacobian.body_b != kFixedBody)
-        start_velocity -= jacobian.block_b * state_.velocities[jacobian.body_b];
-      CohesiveBondStep step;
-      step.adhesion = bond.adhesion;
-      step.area = bond.area;
-      step.predicted_jump = {gap - bond.initial_gap - theta * std::max(gap, 0.0),
-                             bond.tangential_jump + (1.0 - theta) * h * start_velocity.y()};
-      step.jump_rate = theta * h;
-      step.time_step = h;
-      bond_laws_[alpha] = std::make_shared<const CohesiveZoneLaw2D>(*pair.bond, step);
-      law_index_[alpha] = static_cast<int>(laws_.size());
-      laws_.push_back(bond_laws_[alpha]);
-      friction_[alpha] = pair.bond->friction;
-    } else if (pair.cohesion && within_attraction(*pair.cohesion, gap)) {
-      int& cached = cohesion_law_of_pair_[table.index(phase_a, phase_b)];
-      if (cached < 0) {
-        cached = static_cast<int>(laws_.size());
-        laws_.push_back(std::make_shared<const CohesiveContactLaw2D>(*pair.cohesion, h));
-      }
-      law_index_[alpha] = cached;
-      friction_[alpha] = pair.cohesion->friction;
+    behaviours_[alpha] = pair.behaviour.get();
+    if (!pair.behaviour) continue;
+    const int pair_index = table.index(phase_a, phase_b);
+    ContactStep step = contact_step(alpha);
+    step.shared = &pair_laws_[pair_index];
+    const std::optional<LawChoice> choice = pair.behaviour->choose(step, contacts[alpha].internal);
+    if (!choice) continue;
+    friction_[alpha] = choice->friction;
+    updates_state_[alpha] = choice->updates_state;
+    if (!choice->law) continue;
+    // The pair's shared law enters the table once per step, any other law once per contact.
+    const bool shared = choice->law == pair_laws_[pair_index];
+    if (shared && pair_law_index_[pair_index] >= 0) {
+      law_index_[alpha] = pair_law_index_[pair_index];
+      continue;
     }
+    law_index_[alpha] = static_cast<int>(laws_.size());
+    if (shared) pair_law_index_[pair_index] = law_index_[alpha];
+    laws_.push_back(choice->law);
   }
 }
 
-void MoreauJeanStepper::update_bonds(StepRecord& record) {
+void MoreauJeanStepper::update_internal_variables(StepRecord& record) {
   const auto contacts = contacts_.contacts();
-  bool any = false;
-  for (const auto& law : bond_laws_) any = any || law != nullptr;
-  if (!any) return;
+  if (std::find(updates_state_.begin(), updates_state_.end(), 1) == updates_state_.end()) return;
   DELASSUS_PETSC(MatMultAdd(delassus_, impulse_, free_velocity_, velocity_));
   const PetscScalar* u = nullptr;
   DELASSUS_PETSC(VecGetArrayRead(velocity_, &u));
   for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
-    if (!bond_laws_[alpha]) continue;
-    const CohesiveZoneLaw2D& law = *bond_laws_[alpha];
-    Bond& bond = contacts[alpha].bond;
-    const Eigen::Vector2d jump = law.jump_at_end({u[2 * alpha], u[2 * alpha + 1]});
-    bond.tangential_jump = jump.y();
-    bond.adhesion = updated_adhesion(law.parameters(), bond.adhesion, jump, options_.time_step);
-    if (!bond.active()) ++record.broken;
+    if (!updates_state_[alpha]) continue;
+    const PairBehaviour& behaviour = *behaviours_[alpha];
+    InternalVariables& state = contacts[alpha].internal;
+    const bool was_bonded = behaviour.bonded(state);
+    behaviour.update(contact_step(alpha), *laws_[law_index_[alpha]],
+                     {u[kProblemDimension * alpha], u[kProblemDimension * alpha + 1]}, state);
+    if (was_bonded && !behaviour.bonded(state)) ++record.broken;
   }
   DELASSUS_PETSC(VecRestoreArrayRead(velocity_, &u));
+}
+
+std::vector<ContactKey> MoreauJeanStepper::bond_candidates(double bonding_distance) {
+  const InteractionTable& table = *options_.interactions;
+  const auto forms_bonds = [&](int phase_a, int phase_b) {
+    const PairBehaviour* behaviour = table.get(phase_a, phase_b).behaviour.get();
+    return behaviour && behaviour->forms_bonds();
+  };
+  update_contactor_geometry();
+  cell_list_.find_pairs(centres_, radii_, bonding_distance, options_.period, pairs_);
+  std::vector<ContactKey> bond_keys;
+  for (const DiscPair& pair : pairs_) {
+    const Contactor& a = state_.contactors[pair.a];
+    const Contactor& b = state_.contactors[pair.b];
+    if (a.body != b.body && forms_bonds(a.phase, b.phase))
+      bond_keys.push_back({false, pair.a, pair.b, pair.image});
+  }
+  const auto contactors = static_cast<int>(state_.contactors.size());
+  for (int c = 0; c < contactors; ++c)
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
+      const Wall wall = wall_at(w, state_.positions);
+      if (wall.body == state_.contactors[c].body) continue;
+      const double gap = (centres_[c] - wall.point).dot(wall.normal) - radii_[c];
+      if (gap <= bonding_distance && forms_bonds(state_.contactors[c].phase, wall.phase))
+        bond_keys.push_back({true, c, w, 0});
+    }
+  return bond_keys;
 }
 
 int MoreauJeanStepper::create_bonds(double bonding_distance) {
@@ -317,25 +374,7 @@ int MoreauJeanStepper::create_bonds(double bonding_distance) {
     throw Error("bonds need an interaction table (MoreauJeanOptions::interactions)");
   if (!(bonding_distance >= 0.0) || !std::isfinite(bonding_distance))
     throw Error("bonding distance " + number(bonding_distance) + " must be finite and >= 0");
-  const InteractionTable& table = *options_.interactions;
-  const auto contactors = static_cast<int>(state_.contactors.size());
-  update_contactor_geometry();
-  cell_list_.find_pairs(centres_, radii_, bonding_distance, options_.period, pairs_);
-  std::vector<ContactKey> bond_keys;
-  for (const DiscPair& pair : pairs_) {
-    const Contactor& a = state_.contactors[pair.a];
-    const Contactor& b = state_.contactors[pair.b];
-    if (a.body != b.body && table.get(a.phase, b.phase).bond)
-      bond_keys.push_back({false, pair.a, pair.b, pair.image});
-  }
-  for (int c = 0; c < contactors; ++c)
-    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
-      const Wall wall = wall_at(w, state_.positions);
-      if (wall.body == state_.contactors[c].body) continue;
-      const double gap = (centres_[c] - wall.point).dot(wall.normal) - radii_[c];
-      if (gap <= bonding_distance && table.get(state_.contactors[c].phase, wall.phase).bond)
-        bond_keys.push_back({true, c, w, 0});
-    }
+  const std::vector<ContactKey> bond_keys = bond_candidates(bonding_distance);
   // Keep the present contacts, add the bonded pairs, then give each new bond its state.
   std::vector<ContactKey> keys;
   for (const PersistentContact& contact : contacts_.contacts()) keys.push_back(contact.key);
@@ -346,16 +385,14 @@ int MoreauJeanStepper::create_bonds(double bonding_distance) {
   pattern_valid_ = false;
   int created = 0;
   for (PersistentContact& contact : contacts_.contacts()) {
-    if (contact.bond.active() ||
+    const PairBehaviour* behaviour = behaviour_of(contact.key);
+    if (!behaviour || behaviour->bonded(contact.internal) ||
         !std::binary_search(bond_keys.begin(), bond_keys.end(), contact.key))
       continue;
     const ContactKey& key = contact.key;
-    contact.bond.adhesion = 1.0;
-    contact.bond.initial_gap = current_gap(key);
-    contact.bond.tangential_jump = 0.0;
-    contact.bond.area = table.bond_area(state_.contactors[key.a].radius,
-                                        key.against_wall ? 0.0 : state_.contactors[key.b].radius);
-    contact.bond.bonded_at_start = true;
+    const double area = options_.interactions->bond_area(
+        state_.contactors[key.a].radius, key.against_wall ? 0.0 : state_.contactors[key.b].radius);
+    behaviour->bond(current_gap(key), area, contact.internal);
     ++created;
   }
   return created;
@@ -377,7 +414,7 @@ StepperSnapshot MoreauJeanStepper::snapshot() const {
   return snapshot;
 }
 
-void MoreauJeanStepper::restore(const StepperSnapshot& snapshot) {
+void MoreauJeanStepper::check_snapshot(const StepperSnapshot& snapshot) const {
   const auto bodies = static_cast<std::size_t>(state_.bodies());
   const auto fail = [](const std::string& what) {
     throw Error("cannot restore the time stepper: " + what);
@@ -404,13 +441,18 @@ void MoreauJeanStepper::restore(const StepperSnapshot& snapshot) {
         key.a >= 0 && key.a < contactors && key.b >= 0 &&
         (key.against_wall ? key.b < walls && key.image == 0 : key.b < contactors && key.a < key.b);
     if (!known) fail("contact " + std::to_string(alpha) + " names no pair of this scene");
-    const Bond& bond = contact.bond;
-    if (!contact.impulse.allFinite() || contact.age < 0 || !std::isfinite(bond.adhesion) ||
-        !std::isfinite(bond.initial_gap) || !std::isfinite(bond.tangential_jump) ||
-        !std::isfinite(bond.area) || bond.adhesion < 0.0 || bond.adhesion > 1.0 || bond.area < 0.0)
+    const PairBehaviour* behaviour = behaviour_of(key);
+    const bool finite = std::all_of(contact.internal.begin(), contact.internal.end(),
+                                    [](double value) { return std::isfinite(value); });
+    if (!contact.impulse.allFinite() || contact.age < 0 || !finite ||
+        (behaviour && !behaviour->admissible(contact.internal)))
       fail("contact " + std::to_string(alpha) +
-           " has a non-finite or out-of-range impulse, age or bond");
+           " has a non-finite or out-of-range impulse, age or internal variable");
   }
+}
+
+void MoreauJeanStepper::restore(const StepperSnapshot& snapshot) {
+  check_snapshot(snapshot);
   contacts_.restore(snapshot.contacts, snapshot.next_contact_id);
   time_ = snapshot.time;
   steps_ = snapshot.steps;
@@ -428,8 +470,6 @@ void MoreauJeanStepper::restore(const StepperSnapshot& snapshot) {
 StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
   StepRecord record;
   record.step = steps_ + 1;
-  const double h = options_.time_step;
-  const double theta = options_.theta;
 
   auto start = Clock::now();
   detect(record);
@@ -440,51 +480,79 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
   record.seconds_assemble = seconds_since(start);
 
   start = Clock::now();
-  const auto contacts = contacts_.contacts();
-  if (contacts.empty()) {
+  if (contacts_.size() == 0) {
     problem_.reset();
     record.reason = "NO_CONTACTS";
   } else {
-    problem_.emplace(2, shared_reference(delassus_), shared_reference(free_velocity_), friction_);
-    ContactProblem& problem = *problem_;
-    problem.set_factors(factors_);
-    if (options_.interactions) problem.set_laws(laws_, law_index_);
-    problem.title = "Moreau-Jean step " + std::to_string(record.step);
-    problem.description = "2D contact problem of step " + std::to_string(record.step) +
-                          " (t = " + number(time_) + " " + options_.time_unit + " to " +
-                          number(time_ + h) + " " + options_.time_unit + ", h = " + number(h) +
-                          " " + options_.time_unit + ", theta = " + number(theta) + ", " +
-                          std::to_string(contacts.size()) + " contacts), " + options_.unit_system;
-    PetscScalar* guess = nullptr;
-    DELASSUS_PETSC(VecGetArray(impulse_, &guess));
-    for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
-      const Eigen::Vector2d start_impulse =
-          options_.warm_start ? contacts[alpha].impulse : Eigen::Vector2d::Zero();
-      guess[2 * alpha] = start_impulse.x();
-      guess[2 * alpha + 1] = start_impulse.y();
-    }
-    DELASSUS_PETSC(VecRestoreArray(impulse_, &guess));
-    solver.set_initial_guess_nonzero(options_.warm_start);
-    const SolveSummary summary = solver.solve(problem, impulse_);
-    record.solved = true;
-    record.reason = std::string(to_string(summary.reason));
-    record.iterations = summary.iterations;
-    record.error = summary.error;
-    if (!summary.usable()) {
-      std::string where;
-      if (failure_handler_) where = failure_handler_(problem, record.step);
-      throw Error("step " + std::to_string(record.step) + " (t = " + number(time_ + h) + " " +
-                  options_.time_unit + ", " + std::to_string(record.contacts) +
-                  " contacts): the contact solve did not converge: reason " + record.reason +
-                  ", error " + number(summary.error) + " > tolerance " + number(summary.tolerance) +
-                  " after " + std::to_string(summary.iterations) + " iterations (" +
-                  summary.strategy + ")" + (where.empty() ? "" : "; " + where));
-    }
+    solve_contacts(solver, record);
+    if (options_.interactions) update_internal_variables(record);
   }
-  if (!contacts.empty() && options_.interactions) update_bonds(record);
   record.seconds_solve = seconds_since(start);
 
   start = Clock::now();
+  advance_bodies();
+  if (options_.interactions && contacts_.size() > 0)
+    for (std::size_t alpha = 0; alpha < behaviours_.size(); ++alpha)
+      record.bonds += behaviours_[alpha] != nullptr &&
+                      behaviours_[alpha]->bonded(contacts_.contacts()[alpha].internal);
+  time_ += options_.time_step;
+  ++steps_;
+  record.time = time_;
+  record.seconds_update = seconds_since(start);
+  return record;
+}
+
+void MoreauJeanStepper::solve_contacts(ContactSolver& solver, StepRecord& record) {
+  const auto contacts = contacts_.contacts();
+  problem_.emplace(kProblemDimension, shared_reference(delassus_), shared_reference(free_velocity_),
+                   friction_);
+  ContactProblem& problem = *problem_;
+  problem.set_factors(factors_);
+  if (options_.interactions) problem.set_laws(laws_, law_index_);
+  describe_problem(problem, record.step);
+  PetscScalar* guess = nullptr;
+  DELASSUS_PETSC(VecGetArray(impulse_, &guess));
+  for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
+    const Eigen::Vector2d start_impulse =
+        options_.warm_start ? contacts[alpha].impulse : Eigen::Vector2d::Zero();
+    guess[kProblemDimension * alpha] = start_impulse.x();
+    guess[kProblemDimension * alpha + 1] = start_impulse.y();
+  }
+  DELASSUS_PETSC(VecRestoreArray(impulse_, &guess));
+  solver.set_initial_guess_nonzero(options_.warm_start);
+  const SolveSummary summary = solver.solve(problem, impulse_);
+  record.solved = true;
+  record.reason = std::string(to_string(summary.reason));
+  record.iterations = summary.iterations;
+  record.error = summary.error;
+  if (!summary.usable()) {
+    std::string where;
+    if (failure_handler_) where = failure_handler_(problem, record.step);
+    throw Error("step " + std::to_string(record.step) +
+                " (t = " + number(time_ + options_.time_step) + " " + options_.time_unit + ", " +
+                std::to_string(record.contacts) +
+                " contacts): the contact solve did not converge: reason " + record.reason +
+                ", error " + number(summary.error) + " > tolerance " + number(summary.tolerance) +
+                " after " + std::to_string(summary.iterations) + " iterations (" +
+                summary.strategy + ")" + (where.empty() ? "" : "; " + where));
+  }
+}
+
+void MoreauJeanStepper::describe_problem(ContactProblem& problem, int step) const {
+  const double h = options_.time_step;
+  const std::string& unit = options_.time_unit;
+  problem.title = "Moreau-Jean step " + std::to_string(step);
+  problem.description = "2D contact problem of step " + std::to_string(step) +
+                        " (t = " + number(time_) + " " + unit + " to " + number(time_ + h) + " " +
+                        unit + ", h = " + number(h) + " " + unit +
+                        ", theta = " + number(options_.theta) + ", " +
+                        std::to_string(contacts_.size()) + " contacts), " + options_.unit_system;
+}
+
+void MoreauJeanStepper::advance_bodies() {
+  const double h = options_.time_step;
+  const double theta = options_.theta;
+  const auto contacts = contacts_.contacts();
   const int bodies = state_.bodies();
   // Hᵀ r per body: R_a += H_aᵀ r, R_b −= H_bᵀ r.
   body_impulses_.assign(bodies, DiscVector::Zero());
@@ -492,7 +560,7 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
     const PetscScalar* r = nullptr;
     DELASSUS_PETSC(VecGetArrayRead(impulse_, &r));
     for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
-      const Eigen::Vector2d impulse(r[2 * alpha], r[2 * alpha + 1]);
+      const Eigen::Vector2d impulse(r[kProblemDimension * alpha], r[kProblemDimension * alpha + 1]);
       contacts[alpha].impulse = impulse;
       ++contacts[alpha].age;
       const ContactJacobian& jacobian = jacobians_[alpha];
@@ -511,12 +579,6 @@ StepRecord MoreauJeanStepper::step(ContactSolver& solver) {
     state_.angles[k] += h * mean[2];
     state_.velocities[k] = next;
   }
-  for (const PersistentContact& contact : contacts) record.bonds += contact.bond.active();
-  time_ += h;
-  ++steps_;
-  record.time = time_;
-  record.seconds_update = seconds_since(start);
-  return record;
 }
 
 }  // namespace delassus

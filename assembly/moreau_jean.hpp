@@ -10,10 +10,10 @@
 //             shell over H and M⁻¹ (the factors go with every problem, for NSGS's velocity
 //             form); q = H v_free + max(g*, 0)/h e_n;
 //   solve     u = W r + q with a law per contact — Signorini–Coulomb, or with an
-//             InteractionTable (options.interactions) the cohesive zone law of a bond or the
-//             cohesive contact law of the pair's phases — by the ContactSolver given,
-//             warm-started from each persistent contact's previous r; then β and δ of the bonds
-//             from u (laws/cohesive_zone_law.hpp, updated_adhesion);
+//             InteractionTable (options.interactions) the law its pair's behaviour chooses from
+//             the contact's gap and internal variables (assembly/pair_behaviour.hpp) — by the
+//             ContactSolver given, warm-started from each persistent contact's previous r; then
+//             the internal variables from u (a bond's β and δ);
 //   update    v⁺ = v_free + M⁻¹ Hᵀ r, q⁺ = q + h (θ v⁺ + (1 − θ) v), r stored per contact.
 // A solve whose common error does not confirm convergence stops the run: step() throws Error
 // naming the step, the reason and the error — a run never goes on from an unusable impulse.
@@ -33,10 +33,9 @@
 // one g* = 0 exactly. Overlap only comes from a pair already overlapping or closing faster than
 // the alert distance per step; max(g*, 0) then stops it from growing, it does not push out.
 //
-// Where the time goes: detection (cell lists) ≈ 0.22–0.25 µs per disc and assembly ≈ 2 µs per
-// disc when the pattern is rebuilt, 0.2–0.4 µs when it is kept, flat from 1k to 64k discs; the
-// contact solve of a dense packing is the whole cost of a step (NSGS: seconds at 4k, minutes at
-// 64k). Measured by perf/step_benchmark.cpp, numbers and machine in docs/dynamics-benchmark.md.
+// Where the time goes: the contact solve of a dense packing is the whole cost of a step;
+// detection and assembly are linear in the discs (perf/step_benchmark.cpp measures them,
+// docs/dynamics-benchmark.md has the figures).
 
 #include "assembly/body_state.hpp"
 #include "assembly/cell_list.hpp"
@@ -44,6 +43,7 @@
 #include "assembly/contact_set.hpp"
 #include "assembly/delassus_assembly.hpp"
 #include "assembly/interaction_table.hpp"
+#include "assembly/pair_behaviour.hpp"
 #include "solvers/contact_solver.hpp"
 
 #include <functional>
@@ -51,6 +51,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace delassus {
@@ -88,7 +89,7 @@ struct StepRecord {
   std::string reason;           // the solver's reason, or NO_CONTACTS
   int iterations = 0;
   double error = 0.0;  // common error of the impulse used
-  int bonds = 0;       // cohesive zone bonds alive after the step
+  int bonds = 0;       // bonded contacts after the step (PairBehaviour::bonded)
   int broken = 0;      // bonds broken in this step
   double seconds_detect = 0.0;
   double seconds_assemble = 0.0;
@@ -99,7 +100,8 @@ struct StepRecord {
 // What a stepper carries from one step to the next that changes the next steps' results, as
 // plain data (problems/output/checkpoint.hpp writes it to HDF5): the clock, the bodies'
 // configuration, velocities and driving (scenes may change imposed values and kinds between steps),
-// and the persistent contact set (ids, warm-start impulses, ages, bonds) with the next contact id.
+// and the persistent contact set (ids, warm-start impulses, ages, internal variables) with the
+// next contact id.
 // Everything else (the W pattern, frames, laws of a step) is rebuilt by the next step; a
 // restored stepper rebuilds W's pattern at its first step (StepRecord::pattern_reused false).
 struct StepperSnapshot {
@@ -131,8 +133,8 @@ class MoreauJeanStepper {
   StepRecord step(ContactSolver& solver);
 
   // Bonds every pair (contactor–contactor of two bodies, contactor–wall) within
-  // `bonding_distance` at the current configuration whose phases have a bond in
-  // options.interactions: β = 1, g₀ = the pair's gap, δ_t = 0, S = InteractionTable::bond_area.
+  // `bonding_distance` at the current configuration whose phases' behaviour forms bonds
+  // (PairBehaviour::bond with the pair's gap and S = InteractionTable::bond_area).
   // Pairs of two immobile bodies are bonded too (a driven opening test needs them). Returns the
   // number of bonds created. Throws Error without an interaction table or for a negative or
   // non-finite distance.
@@ -172,10 +174,31 @@ class MoreauJeanStepper {
   // Wall `index` with its carrier (if any) at `body_positions`.
   Wall wall_at(int index, std::span<const Eigen::Vector2d> body_positions) const;
   void assemble(StepRecord& record);
-  // The law of each contact for this step (options.interactions), into laws_ / law_index_.
+  // q + (1 − θ) h v, M⁻¹ and v_free of every body.
+  void predict_bodies();
+  Eigen::Vector2d predicted_centre(int contactor) const;
+  // Frames, H's block rows, gaps and the default μ of the contacts at the predicted configuration.
+  void contact_frames();
+  // W (its pattern rebuilt when the set changed), its factors and q.
+  void fill_problem_operators(StepRecord& record);
+  // The phases of a contact's two sides, and the behaviour of that pair (null: none, or no
+  // interaction table).
+  std::pair<int, int> phase_pair(const ContactKey& key) const;
+  const PairBehaviour* behaviour_of(const ContactKey& key) const;
+  ContactStep contact_step(std::size_t alpha);
+  // The law and μ of each contact for this step from its pair's behaviour, into laws_ /
+  // law_index_ / friction_.
   void choose_laws();
-  // β and δ of the bonds after a converged solve, from u = W r + q.
-  void update_bonds(StepRecord& record);
+  // Solves the step's problem from the warm start; throws Error when it is not usable.
+  void solve_contacts(ContactSolver& solver, StepRecord& record);
+  void describe_problem(ContactProblem& problem, int step) const;
+  // The contacts' internal variables after a converged solve, from u = W r + q.
+  void update_internal_variables(StepRecord& record);
+  // r stored per contact, v⁺ = v_free + M⁻¹ Hᵀ r, q⁺ = q + h (θ v⁺ + (1 − θ) v).
+  void advance_bodies();
+  // The pairs create_bonds bonds, sorted.
+  std::vector<ContactKey> bond_candidates(double bonding_distance);
+  void check_snapshot(const StepperSnapshot& snapshot) const;  // restore's checks
 
   BodyState state_;
   std::vector<Wall> walls_;
@@ -209,14 +232,17 @@ class MoreauJeanStepper {
   OwnedVec free_velocity_;
   OwnedVec impulse_;
   std::optional<ContactProblem> problem_;
-  // Law choice of the step: the table handed to the problem, each contact's index into it, the
-  // cohesive zone law of each bonded contact (null otherwise), the per-pair cohesive laws.
+  // Law choice of the step: the table handed to the problem, each contact's index into it, its
+  // pair's behaviour and whether that updates its state, the laws the contacts of a pair share
+  // and their index in the table.
   LawTable laws_;
   std::vector<int> law_index_;
-  std::vector<std::shared_ptr<const CohesiveZoneLaw2D>> bond_laws_;
-  std::vector<int> cohesion_law_of_pair_;
+  std::vector<const PairBehaviour*> behaviours_;
+  std::vector<char> updates_state_;
+  std::vector<std::shared_ptr<const InteractionLaw>> pair_laws_;
+  std::vector<int> pair_law_index_;
   std::vector<ContactKey> bonded_keys_;
-  OwnedVec velocity_;  // u = W r + q for the bond update
+  OwnedVec velocity_;  // u = W r + q for the internal variables' update
   FailureHandler failure_handler_;
 };
 

@@ -54,7 +54,7 @@ MoreauJeanStepper driven_bond(const Eigen::Vector2d& velocity) {
   state.kinds[disc] = {DofKind::imposed_velocity, DofKind::imposed_velocity, DofKind::blocked};
   state.imposed[disc] = DiscVector(velocity.x(), velocity.y(), 0.0);
   auto table = std::make_shared<InteractionTable>(1, kDepth);
-  table->set(0, 0, {0.0, bond_parameters(), std::nullopt});
+  table->set(0, 0, {0.0, cohesive_zone_bond(bond_parameters())});
   MoreauJeanOptions options;
   options.time_step = kStep;
   options.alert_distance = 1e-7;
@@ -80,9 +80,9 @@ std::vector<CurvePoint> open_until_broken(MoreauJeanStepper& stepper, int compon
     const PersistentContact& contact = stepper.contact_set().contacts()[0];
     const double sign = component == 0 ? 1.0 : -1.0;  // t = (−n_y, n_x) = −e_x on the floor
     const double jump = component == 0 ? stepper.current_gap(contact.key) - 0.0
-                                       : sign * contact.bond.tangential_jump;
+                                       : sign * bond_of(contact).tangential_jump;
     curve.push_back(
-        {jump, -sign * contact.impulse[component] / (kStep * area), contact.bond.adhesion});
+        {jump, -sign * contact.impulse[component] / (kStep * area), bond_of(contact).adhesion});
     if (record.broken == 1) break;
   }
   return curve;
@@ -133,7 +133,7 @@ TEST_CASE("unloading a damaged bond is elastic with stiffness beta^2 C and beta 
   // Open to 2 δ_c (β = 1/4), then close at the same speed to δ_c.
   while (stepper.current_gap(stepper.contact_set().contacts()[0].key) < 2.0 * critical)
     stepper.step(solver);
-  const double damaged = stepper.contact_set().contacts()[0].bond.adhesion;
+  const double damaged = bond_of(stepper.contact_set().contacts()[0]).adhesion;
   CHECK_THAT(damaged, WithinRel(0.25, 2e-3));
   stepper.state().imposed[0].y() = -kSpeed;
   stepper.state().velocities[0].y() = -kSpeed;
@@ -143,7 +143,7 @@ TEST_CASE("unloading a damaged bond is elastic with stiffness beta^2 C and beta 
     stepper.step(solver);
     const PersistentContact& contact = stepper.contact_set().contacts()[0];
     const double jump = stepper.current_gap(contact.key);
-    CHECK(contact.bond.adhesion == damaged);
+    CHECK(bond_of(contact).adhesion == damaged);
     // R_coh uses δ at the step's end: the traction is β² C δ to the jump's rounding.
     CHECK_THAT(-contact.impulse.x() / (kStep * area),
                WithinRel(damaged * damaged * kStiffness * jump, 1e-6));
@@ -163,7 +163,7 @@ TEST_CASE("the cohesive contact law holds a disc up to the pull-off force gamma"
     state.kinds[0] = {DofKind::free, DofKind::imposed_force, DofKind::free};
     state.imposed[0] = DiscVector(0.0, ratio * gamma, 0.0);
     auto table = std::make_shared<InteractionTable>(1, kDepth);
-    table->set(0, 0, {0.3, std::nullopt, CohesiveContactParameters{gamma, 1e-6, 0.3}});
+    table->set(0, 0, {0.3, cohesive_contact(CohesiveContactParameters{gamma, 1e-6, 0.3})});
     MoreauJeanOptions options;
     options.time_step = 1e-4;
     options.alert_distance = 1e-5;
@@ -191,7 +191,7 @@ TEST_CASE("bonds stay contacts beyond the alert distance until they break", "[bo
   // The alert distance is 0.1 µm: by 1000 steps (1 µm) the pair is far beyond it.
   for (int step = 0; step < 1000; ++step) REQUIRE(stepper.step(solver).contacts == 1);
   CHECK(stepper.current_gap(stepper.contact_set().contacts()[0].key) > 5 * 1e-7);
-  CHECK(stepper.contact_set().contacts()[0].bond.active());
+  CHECK(bond_of(stepper.contact_set().contacts()[0]).active());
   CHECK_THROWS(MoreauJeanStepper(BodyState{}, {}, MoreauJeanOptions{}).create_bonds(1e-9));
 }
 

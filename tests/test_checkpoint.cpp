@@ -8,6 +8,7 @@
 #include "cli_runner.hpp"
 #include "hdf5_dataset.hpp"
 #include "problems/files/hdf5_file.hpp"
+#include "problems/files/hdf5_writing.hpp"
 #include "scratch_directory.hpp"
 
 #include <catch2/catch.hpp>
@@ -424,6 +425,43 @@ TEST_CASE("malformed checkpoints are refused with the file named", "[checkpoint]
     fs::copy_file(good, file);
     replace_with_variable_length_string(file, "/checkpoint", "format", "delassus checkpoint 1");
     refused(file, "attribute format is not a fixed-length string");
+  }
+  SECTION("of the previous format, with its bond datasets") {
+    const std::string file = (directory / "previous.h5").string();
+    fs::copy_file(good, file);
+    {
+      const Hdf5Handle opened =
+          delassus::hdf5_file_handle(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+      const Hdf5Handle top =
+          delassus::hdf5_group_handle(H5Gopen2(opened.get(), "/checkpoint", H5P_DEFAULT));
+      REQUIRE(H5Adelete(top.get(), "format") >= 0);
+      REQUIRE(delassus::write_hdf5_string_attribute(top.get(), "format", "delassus-checkpoint-1"));
+    }
+    refused(file,
+            "its format is 'delassus-checkpoint-1', not delassus-checkpoint-2 "
+            "(delassus-checkpoint-1 checkpoints");
+  }
+  SECTION("a bond's adhesion out of range") {
+    const std::string file = (directory / "adhesion.h5").string();
+    const std::string bonded = (directory / "bond.checkpoint.h5").string();
+    REQUIRE(run_cli("run -scene bond -steps 5 -checkpoint_every 5 -checkpoint " + bonded).status ==
+            0);
+    fs::copy_file(bonded, file);
+    std::vector<double> internal(8, 0.0);
+    internal[0] = 2.0;  // β of the cohesive zone bond, in [0, 1]
+    {
+      const Hdf5Handle opened =
+          delassus::hdf5_file_handle(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+      const Hdf5Handle dataset = delassus::hdf5_dataset_handle(
+          H5Dopen2(opened.get(), "/checkpoint/contacts/internal", H5P_DEFAULT));
+      REQUIRE(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                       internal.data()) >= 0);
+    }
+    const CommandResult run = run_cli("run -scene bond -steps 10 -restart " + file);
+    CHECK(run.status == 1);
+    CHECK_THAT(run.output, Contains("checkpoint '" + file + "'") &&
+                               Contains("contact 0 has a non-finite or out-of-range impulse, age "
+                                        "or internal variable"));
   }
   SECTION("another scene's") {
     const CommandResult run = run_cli("run -scene drop -steps 12 -restart " + good);

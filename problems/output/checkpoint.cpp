@@ -6,6 +6,7 @@
 #include "problems/files/hdf5_writing.hpp"
 #include "solvers/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -16,7 +17,14 @@ namespace delassus {
 
 namespace {
 
-constexpr const char* kFormat = "delassus-checkpoint-1";
+constexpr const char* kFormat = "delassus-checkpoint-2";
+// The format before the contacts' internal variables were stored generically (it had a bond's
+// five datasets instead); its checkpoints are refused, naming both formats.
+constexpr const char* kPreviousFormat = "delassus-checkpoint-1";
+
+// Bounds of what a checkpoint may claim, far above any scene: steps, and |key entries| and ages.
+constexpr long long kMaxSteps = 1000000000;
+constexpr long long kKeyBound = 1LL << 30;
 
 // ---- writing -------------------------------------------------------------------------------
 
@@ -76,6 +84,83 @@ std::vector<Value> flattened(const std::vector<Vector>& vectors, int size) {
   return values;
 }
 
+void write_header(const Writer& write, const std::string& scene, const std::string& command,
+                  const StepperSnapshot& snapshot, std::size_t walls) {
+  const Hdf5Handle top = write.group("/checkpoint");
+  const hid_t g = top.get();
+  write.string_attribute(g, "format", kFormat);
+  write.string_attribute(g, "scene", scene);
+  write.string_attribute(g, "command", command);
+  write.scalar_attribute(g, "steps", H5T_STD_I64LE, H5T_NATIVE_LLONG,
+                         static_cast<long long>(snapshot.steps));
+  write.scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, snapshot.time);
+  write.scalar_attribute(g, "next_contact_id", H5T_STD_I64LE, H5T_NATIVE_LLONG,
+                         static_cast<long long>(snapshot.next_contact_id));
+  write.scalar_attribute(g, "walls", H5T_STD_I64LE, H5T_NATIVE_LLONG,
+                         static_cast<long long>(walls));
+}
+
+void write_bodies(const Writer& write, const StepperSnapshot& snapshot, const BodyState& state) {
+  const std::size_t bodies = snapshot.positions.size();
+  const Hdf5Handle group = write.group("/checkpoint/bodies");
+  const hid_t g = group.get();
+  write.reals(g, "positions", bodies, 2, flattened(snapshot.positions, 2));
+  write.reals(g, "angles", bodies, 0, snapshot.angles);
+  write.reals(g, "velocities", bodies, kDiscDofs, flattened(snapshot.velocities, kDiscDofs));
+  write.reals(g, "imposed", bodies, kDiscDofs, flattened(snapshot.imposed, kDiscDofs));
+  std::vector<long long> kinds;
+  for (const DofKinds& dofs : snapshot.kinds)
+    for (const DofKind kind : dofs) kinds.push_back(static_cast<long long>(kind));
+  write.integers(g, "kinds", bodies, kDiscDofs, kinds);
+  write.reals(g, "gravity", 2, 0, {snapshot.gravity.x(), snapshot.gravity.y()});
+  std::vector<double> masses, inertias;
+  for (const RigidBody& body : state.rigid_bodies) {
+    masses.push_back(body.mass);
+    inertias.push_back(body.moment_of_inertia);
+  }
+  write.reals(g, "masses", bodies, 0, masses);
+  write.reals(g, "inertias", bodies, 0, inertias);
+}
+
+void write_contactors(const Writer& write, const BodyState& state) {
+  const Hdf5Handle group = write.group("/checkpoint/contactors");
+  std::vector<double> radii;
+  std::vector<long long> owners;
+  for (const Contactor& contactor : state.contactors) {
+    radii.push_back(contactor.radius);
+    owners.push_back(contactor.body);
+  }
+  write.reals(group.get(), "radii", state.contactors.size(), 0, radii);
+  write.integers(group.get(), "bodies", state.contactors.size(), 0, owners);
+}
+
+void write_contacts(const Writer& write, const std::vector<PersistentContact>& contacts) {
+  const Hdf5Handle group = write.group("/checkpoint/contacts");
+  const hid_t g = group.get();
+  std::vector<long long> wall, a, b, image, id, age;
+  std::vector<double> impulses, internal;
+  for (const PersistentContact& contact : contacts) {
+    wall.push_back(contact.key.against_wall);
+    a.push_back(contact.key.a);
+    b.push_back(contact.key.b);
+    image.push_back(contact.key.image);
+    id.push_back(static_cast<long long>(contact.id));
+    age.push_back(contact.age);
+    impulses.push_back(contact.impulse.x());
+    impulses.push_back(contact.impulse.y());
+    internal.insert(internal.end(), contact.internal.begin(), contact.internal.end());
+  }
+  const std::size_t count = contacts.size();
+  write.integers(g, "against_wall", count, 0, wall);
+  write.integers(g, "a", count, 0, a);
+  write.integers(g, "b", count, 0, b);
+  write.integers(g, "image", count, 0, image);
+  write.integers(g, "id", count, 0, id);
+  write.integers(g, "age", count, 0, age);
+  write.reals(g, "impulses", count, 2, impulses);
+  write.reals(g, "internal", count, kMaxInternalVariables, internal);
+}
+
 void write_file(const std::string& path, const std::string& temporary, const std::string& scene,
                 const std::string& command, const MoreauJeanStepper& stepper, RunOutput* output) {
   Hdf5ErrorSilence silence;
@@ -84,87 +169,10 @@ void write_file(const std::string& path, const std::string& temporary, const std
   const Writer write(path, file.get());
   if (!file) write.fail("cannot create the temporary '" + temporary + "'");
   const StepperSnapshot snapshot = stepper.snapshot();
-  const BodyState& state = stepper.state();
-  const std::size_t bodies = snapshot.positions.size(), contactors = state.contactors.size(),
-                    contacts = snapshot.contacts.size();
-  {
-    const Hdf5Handle top = write.group("/checkpoint");
-    const hid_t g = top.get();
-    write.string_attribute(g, "format", kFormat);
-    write.string_attribute(g, "scene", scene);
-    write.string_attribute(g, "command", command);
-    write.scalar_attribute(g, "steps", H5T_STD_I64LE, H5T_NATIVE_LLONG,
-                           static_cast<long long>(snapshot.steps));
-    write.scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, snapshot.time);
-    write.scalar_attribute(g, "next_contact_id", H5T_STD_I64LE, H5T_NATIVE_LLONG,
-                           static_cast<long long>(snapshot.next_contact_id));
-    write.scalar_attribute(g, "walls", H5T_STD_I64LE, H5T_NATIVE_LLONG,
-                           static_cast<long long>(stepper.walls().size()));
-  }
-  {
-    const Hdf5Handle group = write.group("/checkpoint/bodies");
-    const hid_t g = group.get();
-    write.reals(g, "positions", bodies, 2, flattened(snapshot.positions, 2));
-    write.reals(g, "angles", bodies, 0, snapshot.angles);
-    write.reals(g, "velocities", bodies, 3, flattened(snapshot.velocities, 3));
-    write.reals(g, "imposed", bodies, 3, flattened(snapshot.imposed, 3));
-    std::vector<long long> kinds;
-    for (const DofKinds& dofs : snapshot.kinds)
-      for (const DofKind kind : dofs) kinds.push_back(static_cast<long long>(kind));
-    write.integers(g, "kinds", bodies, 3, kinds);
-    write.reals(g, "gravity", 2, 0, {snapshot.gravity.x(), snapshot.gravity.y()});
-    std::vector<double> masses, inertias;
-    for (const RigidBody& body : state.rigid_bodies) {
-      masses.push_back(body.mass);
-      inertias.push_back(body.moment_of_inertia);
-    }
-    write.reals(g, "masses", bodies, 0, masses);
-    write.reals(g, "inertias", bodies, 0, inertias);
-  }
-  {
-    const Hdf5Handle group = write.group("/checkpoint/contactors");
-    std::vector<double> radii;
-    std::vector<long long> owners;
-    for (const Contactor& contactor : state.contactors) {
-      radii.push_back(contactor.radius);
-      owners.push_back(contactor.body);
-    }
-    write.reals(group.get(), "radii", contactors, 0, radii);
-    write.integers(group.get(), "bodies", contactors, 0, owners);
-  }
-  {
-    const Hdf5Handle group = write.group("/checkpoint/contacts");
-    const hid_t g = group.get();
-    std::vector<long long> wall, a, b, image, id, age, bonded;
-    std::vector<double> impulses, adhesion, initial_gap, tangential_jump, area;
-    for (const PersistentContact& contact : snapshot.contacts) {
-      wall.push_back(contact.key.against_wall);
-      a.push_back(contact.key.a);
-      b.push_back(contact.key.b);
-      image.push_back(contact.key.image);
-      id.push_back(static_cast<long long>(contact.id));
-      age.push_back(contact.age);
-      bonded.push_back(contact.bond.bonded_at_start);
-      impulses.push_back(contact.impulse.x());
-      impulses.push_back(contact.impulse.y());
-      adhesion.push_back(contact.bond.adhesion);
-      initial_gap.push_back(contact.bond.initial_gap);
-      tangential_jump.push_back(contact.bond.tangential_jump);
-      area.push_back(contact.bond.area);
-    }
-    write.integers(g, "against_wall", contacts, 0, wall);
-    write.integers(g, "a", contacts, 0, a);
-    write.integers(g, "b", contacts, 0, b);
-    write.integers(g, "image", contacts, 0, image);
-    write.integers(g, "id", contacts, 0, id);
-    write.integers(g, "age", contacts, 0, age);
-    write.integers(g, "bonded_at_start", contacts, 0, bonded);
-    write.reals(g, "impulses", contacts, 2, impulses);
-    write.reals(g, "adhesion", contacts, 0, adhesion);
-    write.reals(g, "initial_gap", contacts, 0, initial_gap);
-    write.reals(g, "tangential_jump", contacts, 0, tangential_jump);
-    write.reals(g, "area", contacts, 0, area);
-  }
+  write_header(write, scene, command, snapshot, stepper.walls().size());
+  write_bodies(write, snapshot, stepper.state());
+  write_contactors(write, stepper.state());
+  write_contacts(write, snapshot.contacts);
   if (output) {
     const Hdf5Handle group = write.group("/output");
     output->save_into(group.get());
@@ -175,17 +183,21 @@ void write_file(const std::string& path, const std::string& temporary, const std
 
 // ---- reading -------------------------------------------------------------------------------
 
-class Reader {
+}  // namespace
+
+class CheckpointReader {
  public:
-  Reader(const std::string& path, hid_t file) : path_(path), file_(file) {
+  [[noreturn]] static void refuse(const std::string& path, const std::string& what) {
+    throw Error("checkpoint '" + path + "' cannot be used: " + what);
+  }
+
+  CheckpointReader(const std::string& path, hid_t file) : path_(path), file_(file) {
     hsize_t size = 0;
     if (H5Fget_filesize(file, &size) < 0) fail("its size is unknown");
     file_size_ = size;
   }
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error("checkpoint '" + path_ + "' cannot be used: " + what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { refuse(path_, what); }
 
   Hdf5Handle group(const char* name) const {
     if (H5Lexists(file_, name, H5P_DEFAULT) <= 0) fail(std::string("it has no group ") + name);
@@ -291,9 +303,7 @@ class Reader {
   hsize_t file_size_ = 0;
 };
 
-std::string quoted_number(long long value) {
-  return std::to_string(value);
-}
+namespace {
 
 // -name value pairs of an options line (PetscOptionsGetAll: "-a 1 -flag -b x"). A token is a
 // name when it starts with '-' followed by a letter, so "-0.5" is a value.
@@ -339,6 +349,39 @@ bool is_solver_option(const std::string& name) {
   return name.rfind("cs_", 0) == 0;
 }
 
+std::vector<PersistentContact> read_contacts(const CheckpointReader& read) {
+  const Hdf5Handle contacts_group = read.group("/checkpoint/contacts");
+  const hid_t c = contacts_group.get();
+  const std::string kw = "/checkpoint/contacts";
+  const std::size_t contacts = read.length(c, kw, "id");
+  const auto wall = read.integers(c, kw, "against_wall", contacts, 0);
+  const auto a = read.integers(c, kw, "a", contacts, 0);
+  const auto b = read.integers(c, kw, "b", contacts, 0);
+  const auto image = read.integers(c, kw, "image", contacts, 0);
+  const auto id = read.integers(c, kw, "id", contacts, 0);
+  const auto age = read.integers(c, kw, "age", contacts, 0);
+  const auto impulses = read.reals(c, kw, "impulses", contacts, 2);
+  const auto internal = read.reals(c, kw, "internal", contacts, kMaxInternalVariables);
+  // Keys and ages fit an int with room; the stepper checks them against the scene.
+  const auto small = [](long long value) { return value >= -kKeyBound && value < kKeyBound; };
+  std::vector<PersistentContact> restored;
+  for (std::size_t k = 0; k < contacts; ++k) {
+    if (!small(a[k]) || !small(b[k]) || !small(image[k]) || !small(age[k]) || id[k] < 0 ||
+        (wall[k] != 0 && wall[k] != 1))
+      read.fail(kw + " row " + std::to_string(k) + " has a key, id, age or flag out of range");
+    PersistentContact contact;
+    contact.key = {wall[k] == 1, static_cast<int>(a[k]), static_cast<int>(b[k]),
+                   static_cast<int>(image[k])};
+    contact.id = static_cast<std::uint64_t>(id[k]);
+    contact.age = static_cast<int>(age[k]);
+    contact.impulse = {impulses[2 * k], impulses[2 * k + 1]};
+    std::copy_n(internal.begin() + static_cast<std::ptrdiff_t>(kMaxInternalVariables * k),
+                kMaxInternalVariables, contact.internal.begin());
+    restored.push_back(contact);
+  }
+  return restored;
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const std::string& scene, const std::string& command,
@@ -349,18 +392,35 @@ void write_checkpoint(const std::string& path, const std::string& scene, const s
 }
 
 Checkpoint::Checkpoint(std::string path) : path_(std::move(path)) {
-  const auto fail = [&](const std::string& what) {
-    throw Error("checkpoint '" + path_ + "' cannot be used: " + what);
-  };
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path_, error)) fail("it does not exist or is not a file");
+  if (!std::filesystem::is_regular_file(path_, error))
+    CheckpointReader::refuse(path_, "it does not exist or is not a file");
   probe_hdf5_file_in_child(path_, "checkpoint");
   file_ = hdf5_file_handle(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!file_) fail("HDF5 cannot open it (not an HDF5 file, or truncated)");
-  const Reader read(path_, file_.get());
+  if (!file_)
+    CheckpointReader::refuse(path_, "HDF5 cannot open it (not an HDF5 file, or truncated)");
+  const CheckpointReader read(path_, file_.get());
+  read_header(read);
+  read_bodies(read);
+  const Hdf5Handle contactors_group = read.group("/checkpoint/contactors");
+  const std::string where = "/checkpoint/contactors";
+  const std::size_t contactors = read.length(contactors_group.get(), where, "radii");
+  radii_ = read.reals(contactors_group.get(), where, "radii", contactors, 0);
+  owners_ = read.integers(contactors_group.get(), where, "bodies", contactors, 0);
+  snapshot_.contacts = read_contacts(read);
+  has_output_ = H5Lexists(file_.get(), "/output", H5P_DEFAULT) > 0;
+  if (has_output_) output_ = read.group("/output");
+}
+
+void Checkpoint::read_header(const CheckpointReader& read) {
   const Hdf5Handle top = read.group("/checkpoint");
-  if (read.string_attribute(top.get(), "format") != kFormat)
-    fail(std::string("its format is not ") + kFormat);
+  if (const std::string format = read.string_attribute(top.get(), "format"); format != kFormat)
+    read.fail("its format is '" + format + "', not " + kFormat +
+              (format == kPreviousFormat
+                   ? std::string(" (") + kPreviousFormat +
+                         " checkpoints, written before the contacts' internal variables were "
+                         "stored generically, cannot be read: run again from the start)"
+                   : std::string()));
   scene_ = read.string_attribute(top.get(), "scene");
   command_ = read.string_attribute(top.get(), "command");
   const auto steps = read.scalar_attribute<long long>(top.get(), "steps", H5T_NATIVE_LLONG);
@@ -368,79 +428,44 @@ Checkpoint::Checkpoint(std::string path) : path_(std::move(path)) {
       read.scalar_attribute<long long>(top.get(), "next_contact_id", H5T_NATIVE_LLONG);
   walls_ = read.scalar_attribute<long long>(top.get(), "walls", H5T_NATIVE_LLONG);
   snapshot_.time = read.scalar_attribute<double>(top.get(), "time", H5T_NATIVE_DOUBLE);
-  if (steps < 0 || steps > 1000000000 || next_id < 0 || walls_ < 0 ||
+  if (steps < 0 || steps > kMaxSteps || next_id < 0 || walls_ < 0 ||
       !std::isfinite(snapshot_.time) || snapshot_.time < 0.0)
-    fail("its steps, time, next_contact_id or walls are negative or not finite");
+    read.fail("its steps, time, next_contact_id or walls are negative or not finite");
   snapshot_.steps = static_cast<int>(steps);
   snapshot_.next_contact_id = static_cast<std::uint64_t>(next_id);
+}
 
+void Checkpoint::read_bodies(const CheckpointReader& read) {
   const Hdf5Handle bodies_group = read.group("/checkpoint/bodies");
   const hid_t b = bodies_group.get();
   const std::string bw = "/checkpoint/bodies";
   const std::size_t bodies = read.length(b, bw, "angles");
   const std::vector<double> positions = read.reals(b, bw, "positions", bodies, 2);
   snapshot_.angles = read.reals(b, bw, "angles", bodies, 0);
-  const std::vector<double> velocities = read.reals(b, bw, "velocities", bodies, 3);
-  const std::vector<double> imposed = read.reals(b, bw, "imposed", bodies, 3);
-  const std::vector<long long> kinds = read.integers(b, bw, "kinds", bodies, 3);
+  const std::vector<double> velocities = read.reals(b, bw, "velocities", bodies, kDiscDofs);
+  const std::vector<double> imposed = read.reals(b, bw, "imposed", bodies, kDiscDofs);
+  const std::vector<long long> kinds = read.integers(b, bw, "kinds", bodies, kDiscDofs);
   const std::vector<double> gravity = read.reals(b, bw, "gravity", 2, 0);
   masses_ = read.reals(b, bw, "masses", bodies, 0);
   inertias_ = read.reals(b, bw, "inertias", bodies, 0);
   snapshot_.gravity = {gravity[0], gravity[1]};
+  const auto at = [](const std::vector<double>& values, std::size_t k) {
+    return DiscVector(values[kDiscDofs * k], values[kDiscDofs * k + 1], values[kDiscDofs * k + 2]);
+  };
   for (std::size_t k = 0; k < bodies; ++k) {
     snapshot_.positions.emplace_back(positions[2 * k], positions[2 * k + 1]);
-    snapshot_.velocities.emplace_back(velocities[3 * k], velocities[3 * k + 1],
-                                      velocities[3 * k + 2]);
-    snapshot_.imposed.emplace_back(imposed[3 * k], imposed[3 * k + 1], imposed[3 * k + 2]);
+    snapshot_.velocities.push_back(at(velocities, k));
+    snapshot_.imposed.push_back(at(imposed, k));
     DofKinds dofs{};
-    for (int dof = 0; dof < 3; ++dof) {
-      const long long kind = kinds[3 * k + dof];
-      if (kind < 0 || kind > 3)
-        fail(bw + "/kinds has " + quoted_number(kind) + " for body " + std::to_string(k) +
-             "; must be 0 free, 1 blocked, 2 imposed velocity or 3 imposed force");
+    for (int dof = 0; dof < kDiscDofs; ++dof) {
+      const long long kind = kinds[kDiscDofs * k + dof];
+      if (kind < 0 || kind > static_cast<long long>(DofKind::imposed_force))
+        read.fail(bw + "/kinds has " + std::to_string(kind) + " for body " + std::to_string(k) +
+                  "; must be 0 free, 1 blocked, 2 imposed velocity or 3 imposed force");
       dofs[dof] = static_cast<DofKind>(kind);
     }
     snapshot_.kinds.push_back(dofs);
   }
-
-  const Hdf5Handle contactors_group = read.group("/checkpoint/contactors");
-  const std::string cw = "/checkpoint/contactors";
-  const std::size_t contactors = read.length(contactors_group.get(), cw, "radii");
-  radii_ = read.reals(contactors_group.get(), cw, "radii", contactors, 0);
-  owners_ = read.integers(contactors_group.get(), cw, "bodies", contactors, 0);
-
-  const Hdf5Handle contacts_group = read.group("/checkpoint/contacts");
-  const hid_t c = contacts_group.get();
-  const std::string kw = "/checkpoint/contacts";
-  const std::size_t contacts = read.length(c, kw, "id");
-  const auto wall = read.integers(c, kw, "against_wall", contacts, 0);
-  const auto a = read.integers(c, kw, "a", contacts, 0);
-  const auto bb = read.integers(c, kw, "b", contacts, 0);
-  const auto image = read.integers(c, kw, "image", contacts, 0);
-  const auto id = read.integers(c, kw, "id", contacts, 0);
-  const auto age = read.integers(c, kw, "age", contacts, 0);
-  const auto bonded = read.integers(c, kw, "bonded_at_start", contacts, 0);
-  const auto impulses = read.reals(c, kw, "impulses", contacts, 2);
-  const auto adhesion = read.reals(c, kw, "adhesion", contacts, 0);
-  const auto initial_gap = read.reals(c, kw, "initial_gap", contacts, 0);
-  const auto tangential_jump = read.reals(c, kw, "tangential_jump", contacts, 0);
-  const auto area = read.reals(c, kw, "area", contacts, 0);
-  const auto small = [](long long value) { return value >= -(1LL << 30) && value < (1LL << 30); };
-  for (std::size_t k = 0; k < contacts; ++k) {
-    if (!small(a[k]) || !small(bb[k]) || !small(image[k]) || !small(age[k]) || id[k] < 0 ||
-        (wall[k] != 0 && wall[k] != 1) || (bonded[k] != 0 && bonded[k] != 1))
-      fail(kw + " row " + std::to_string(k) + " has a key, id, age or flag out of range");
-    PersistentContact contact;
-    contact.key = {wall[k] == 1, static_cast<int>(a[k]), static_cast<int>(bb[k]),
-                   static_cast<int>(image[k])};
-    contact.id = static_cast<std::uint64_t>(id[k]);
-    contact.age = static_cast<int>(age[k]);
-    contact.impulse = {impulses[2 * k], impulses[2 * k + 1]};
-    contact.bond = {adhesion[k], initial_gap[k], tangential_jump[k], area[k], bonded[k] == 1};
-    snapshot_.contacts.push_back(contact);
-  }
-  has_output_ = H5Lexists(file_.get(), "/output", H5P_DEFAULT) > 0;
-  if (has_output_) output_ = read.group("/output");
 }
 
 std::vector<std::string> Checkpoint::check_options(const std::string& scene,

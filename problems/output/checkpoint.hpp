@@ -2,7 +2,7 @@
 // Checkpoints of `delassus run` (-checkpoint FILE, -restart FILE; docs/run.md "Checkpoint and
 // restart"): one HDF5 file holding everything a continued run needs to compute exactly what
 // the uninterrupted run computes, and the output written so far:
-//   /checkpoint            attributes format ("delassus-checkpoint-1"), scene, command (the
+//   /checkpoint            attributes format ("delassus-checkpoint-2"), scene, command (the
 //                          options of the run, as one line), steps, time, next_contact_id
 //   /checkpoint/bodies     positions (bodies × 2), angles, velocities (bodies × 3), imposed
 //                          (bodies × 3), kinds (bodies × 3: 0 free, 1 blocked, 2 imposed
@@ -10,8 +10,9 @@
 //                          check that the scene rebuilt from the options is the same
 //   /checkpoint/contactors radii, bodies (the same check)
 //   /checkpoint/contacts   one row per persistent contact, in the set's order: against_wall, a,
-//                          b, image, id, age, impulses (contacts × 2), adhesion, initial_gap,
-//                          tangential_jump, area, bonded_at_start
+//                          b, image, id, age, impulses (contacts × 2), internal (contacts ×
+//                          kMaxInternalVariables: the internal variables, whose meaning the
+//                          behaviour of the contact's pair documents, assembly/pair_behaviour.hpp)
 //   /output                a copy of the run's -output file so far (problems/output/run_output.hpp)
 // It is written under a temporary name and renamed when complete (problems/files/atomic_write.hpp),
 // so FILE is always the previous checkpoint or the whole new one.
@@ -19,7 +20,8 @@
 // Reading validates before anything is used: the format, every group and dataset, dimensions
 // against the counts of the file and the scene rebuilt from the options, sizes against the
 // file's size (before allocating), finite values, contact keys naming existing contactors. A
-// malformed checkpoint is an Error naming the file and what is wrong.
+// malformed checkpoint is an Error naming the file and what is wrong; so is one of the previous
+// format, delassus-checkpoint-1 (a bond's variables in five named datasets), which is not read.
 
 #include "assembly/moreau_jean.hpp"
 #include "problems/files/hdf5_file.hpp"
@@ -29,6 +31,8 @@
 #include <vector>
 
 namespace delassus {
+
+class CheckpointReader;
 
 // Writes the checkpoint of `stepper` (and of `output`, when the run writes one) at `path`.
 // Throws Error naming `path` when it cannot.
@@ -66,6 +70,9 @@ class Checkpoint {
   hid_t output_group() const { return output_.get(); }
 
  private:
+  void read_header(const CheckpointReader& read);  // /checkpoint's attributes
+  void read_bodies(const CheckpointReader& read);  // /checkpoint/bodies
+
   std::string path_;
   Hdf5ErrorSilence silence_;
   Hdf5Handle file_;

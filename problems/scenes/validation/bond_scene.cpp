@@ -36,7 +36,7 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
   bond.breaking_adhesion = parameters.cutoff;
   auto table = std::make_shared<InteractionTable>(1, parameters.depth);
   try {
-    table->set(0, 0, {0.0, bond, std::nullopt});
+    table->set(0, 0, {0.0, cohesive_zone_bond(bond)});
   } catch (const Error& error) {
     throw Error(std::string("-scene bond (options -bond_stiffness, -bond_energy, "
                             "-bond_viscosity, -bond_cutoff): ") +
@@ -69,7 +69,7 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
   const int max_steps = parameters.stepping.steps > 0 ? parameters.stepping.steps : 10000000;
   // On the floor n = e_y, t = (−n_y, n_x) = −e_x: the shear jump along +x is −δ_t.
   const auto jump_of = [&](const PersistentContact& contact) -> Eigen::Vector2d {
-    return {stepper.current_gap(contact.key), -contact.bond.tangential_jump};
+    return {stepper.current_gap(contact.key), -bond_of(contact).tangential_jump};
   };
   const auto traction_of = [&](const PersistentContact& contact) -> Eigen::Vector2d {
     return {-contact.impulse.x() / (h * result.area), contact.impulse.y() / (h * result.area)};
@@ -103,19 +103,19 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
                    {"shear", jump.y()},
                    {"traction_normal", traction.x()},
                    {"traction_shear", traction.y()},
-                   {"adhesion", contact.bond.adhesion}});
+                   {"adhesion", bond_of(contact).adhesion}});
     result.opening.push_back(jump.x());
     result.shear.push_back(jump.y());
     result.traction_normal.push_back(traction.x());
     result.traction_shear.push_back(traction.y());
-    result.adhesion.push_back(contact.bond.adhesion);
+    result.adhesion.push_back(bond_of(contact).adhesion);
     result.energy += 0.5 * (traction + previous_traction).dot(jump - previous_jump);
     const double magnitude = traction.norm(), separation = jump.norm();
     if (!unloading && magnitude > result.peak_traction) {
       result.peak_traction = magnitude;
       result.peak_opening = separation;
     }
-    if (!unloading && separation > 1.5 * critical && contact.bond.active()) {
+    if (!unloading && separation > 1.5 * critical && bond_of(contact).active()) {
       const double softening = parameters.energy * parameters.energy /
                                (parameters.stiffness * separation * separation * separation);
       result.max_softening_deviation =

@@ -247,7 +247,9 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
                : std::nullopt;
   };
   const auto bonded = [&](double stiffness) {
-    return PairInteraction{p.friction, bond_with(stiffness, p), cohesion_of(p.cohesion)};
+    return PairInteraction{
+        p.friction,
+        cohesive_zone_bond(bond_with(stiffness, p), cohesive_contact(cohesion_of(p.cohesion)))};
   };
   try {
     table->set(kMatrixPhase, kMatrixPhase, bonded(p.matrix_stiffness));
@@ -255,7 +257,7 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     table->set(kInclusionPhase, kInclusionPhase, bonded(p.inclusion_stiffness));
     for (const int phase : {kMatrixPhase, kInclusionPhase}) {
       table->set(phase, kUpperPhase, bonded(p.upper_stiffness));
-      table->set(phase, kLowerPhase, {p.friction, std::nullopt, cohesion_of(p.lower_cohesion)});
+      table->set(phase, kLowerPhase, {p.friction, cohesive_contact(cohesion_of(p.lower_cohesion))});
     }
   } catch (const Error& error) {
     throw Error(std::string("-scene wear (the -wear_*_stiffness, -wear_energy, -wear_cutoff and "
@@ -310,7 +312,7 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
   std::vector<int> initial_bonds(result.discs, 0);
   std::array<int, 4>& bonds_pair = result.bonds_per_class;  // the sample pairs first
   for (const PersistentContact& contact : stepper.contact_set().contacts())
-    if (contact.bond.bonded_at_start) {
+    if (bond_of(contact).bonded_at_start) {
       if (contact.key.a < result.discs) ++initial_bonds[contact.key.a];
       if (contact.key.b < result.discs) ++initial_bonds[contact.key.b];
       if (const int pair = sample_pair(contact.key); pair >= 0) ++bonds_pair[pair];
@@ -337,11 +339,12 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     for (std::size_t alpha = 0; alpha < contacts.size(); ++alpha) {
       const PersistentContact& contact = contacts[alpha];
       const ContactKey& key = contact.key;
-      if (contact.bond.bonded_at_start) {
-        beta += contact.bond.adhesion;
-        if (const int pair = sample_pair(key); pair >= 0) beta_pair[pair] += contact.bond.adhesion;
-        if (key.a < result.discs) adhesion_sum[key.a] += contact.bond.adhesion;
-        if (key.b < result.discs) adhesion_sum[key.b] += contact.bond.adhesion;
+      if (bond_of(contact).bonded_at_start) {
+        beta += bond_of(contact).adhesion;
+        if (const int pair = sample_pair(key); pair >= 0)
+          beta_pair[pair] += bond_of(contact).adhesion;
+        if (key.a < result.discs) adhesion_sum[key.a] += bond_of(contact).adhesion;
+        if (key.b < result.discs) adhesion_sum[key.b] += bond_of(contact).adhesion;
       }
       // The force of the lower body on the sample: the friction surface (eq. 9).
       if (const int partner = partner_of_body(now, key, lower); partner >= 0) {
@@ -397,8 +400,8 @@ WearResult run_wear_scene(const WearParameters& given, ContactSolver& solver,
     m.third_body_qp = deviatoric_ratio(third_sum);
     m.interface_qp = deviatoric_ratio(interface_sum);
     for (const PersistentContact& contact : contacts)
-      if (contact.bond.bonded_at_start)
-        m.decohesion_energy += p.energy * contact.bond.area * (1.0 - contact.bond.adhesion);
+      if (bond_of(contact).bonded_at_start)
+        m.decohesion_energy += p.energy * bond_of(contact).area * (1.0 - bond_of(contact).adhesion);
     m.upper_height = now.positions[upper].y();
     result.series.push_back(m);
     result.contacts = record.contacts;
