@@ -46,7 +46,7 @@ ContactKinematics disc_disc_kinematics(const Eigen::Vector2d& centre_a, double r
 
 ContactKinematics disc_wall_kinematics(const Eigen::Vector2d& centre_a, double radius_a,
                                        const Wall& wall) {
-  if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= 1e-12))
+  if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= Wall::kUnitNormalTolerance))
     throw Error("a wall's normal must be a unit vector; it has length " +
                 std::to_string(wall.normal.norm()));
   ContactKinematics contact;

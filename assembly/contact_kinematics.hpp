@@ -24,6 +24,8 @@ namespace delassus {
 // first body, e.g. a loaded platen): it translates with the body, `point` is then its offset
 // from the body's centre, and the body's rotation must be blocked (the plane does not turn).
 struct Wall {
+  // How far from 1 the squared norm of a unit normal may be.
+  static constexpr double kUnitNormalTolerance = 1e-12;
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitY();
   int body = -1;  // the carrying body, or −1 for a fixed wall

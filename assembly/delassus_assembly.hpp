@@ -14,11 +14,9 @@
 //
 // Values go straight into the SeqAIJ value array (MatSeqAIJGetArray), in the order of
 // `point_columns_`: create_matrix sets the whole pattern at once (MatSeqAIJSetPreallocationCSR),
-// so no fill pays MatSetValues' sorted search per entry — measured before this change, that
-// search was 0.44 ms of a 0.58 ms refill of the default packing (2979 contacts, 20 789 blocks);
-// the 2 × 3 block products (0.15 ms) are now most of a refill. The pattern itself (incidence,
-// one sort per block row, mirror index) costs 0.39 ms and is redone only when the contact set
-// changes. Timings per disc: docs/dynamics-benchmark.md.
+// so no fill pays MatSetValues' sorted search per entry, which would cost more than the 2 × 3
+// block products themselves. The pattern (incidence, one sort per block row, mirror index) is
+// redone only when the contact set changes. Timings per disc: docs/dynamics-benchmark.md.
 
 #include "assembly/contact_kinematics.hpp"
 #include "assembly/disc.hpp"

@@ -18,9 +18,6 @@ using Clock = std::chrono::steady_clock;
 // Every problem of the stepper is 2D: (normal, tangent) per contact.
 constexpr int kProblemDimension = 2;
 
-// How far from 1 a wall normal's squared norm may be.
-constexpr double kUnitNormalTolerance = 1e-12;
-
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -75,7 +72,7 @@ MoreauJeanStepper::MoreauJeanStepper(BodyState state, std::vector<Wall> walls,
     throw Error("friction coefficients must be finite and >= 0");
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
-    if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= kUnitNormalTolerance) ||
+    if (!(std::abs(wall.normal.squaredNorm() - 1.0) <= Wall::kUnitNormalTolerance) ||
         !wall.point.allFinite())
       throw Error("wall " + std::to_string(w) + " needs a finite point and a unit normal");
     if (wall.body < -1 || wall.body >= state_.bodies())

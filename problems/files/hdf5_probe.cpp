@@ -100,13 +100,17 @@ std::string signal_name(int signal_number) {
 // Waits for the probing process `child` until the deadline; a hang is killed and refused.
 void judge_probe(pid_t child, const std::string& path, const std::string& what,
                  std::uintmax_t bytes) {
-  // Reading a sound file takes milliseconds per megabyte; a malformed one may loop.
-  const auto limit = std::chrono::seconds(20 + bytes / (1 << 20));
+  // Reading a sound file takes milliseconds per megabyte; a malformed one may loop. The limit
+  // is generous: a base plus a second per megabyte.
+  constexpr std::uintmax_t kBaseSeconds = 20;
+  constexpr std::uintmax_t kBytesPerExtraSecond = 1 << 20;
+  const auto limit = std::chrono::seconds(kBaseSeconds + bytes / kBytesPerExtraSecond);
   const auto deadline = std::chrono::steady_clock::now() + limit;
   int status = 0;
-  // Polled from 20 µs up to 2 ms: a sound small file is read in milliseconds.
+  // Polled from 20 µs up to 2 ms, doubling: a sound small file is read in milliseconds.
+  constexpr auto first_pause = std::chrono::microseconds(20);
   constexpr auto longest_pause = std::chrono::microseconds(2000);
-  for (auto pause = std::chrono::microseconds(20);; pause = std::min(2 * pause, longest_pause)) {
+  for (auto pause = first_pause;; pause = std::min(2 * pause, longest_pause)) {
     const pid_t done = waitpid(child, &status, WNOHANG);
     if (done == child) break;
     if (done < 0) return;

@@ -279,11 +279,12 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
                    static_cast<long long>(step));
   scalar_attribute(path_, group.get(), "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, time);
   const std::size_t bodies = state.bodies(), contactors = state.contactors.size();
-  std::vector<double> positions(2 * bodies), velocities(3 * bodies);
+  std::vector<double> positions(2 * bodies), velocities(kDiscDofs * bodies);
   for (std::size_t k = 0; k < bodies; ++k) {
     positions[2 * k] = state.positions[k].x();
     positions[2 * k + 1] = state.positions[k].y();
-    for (int dof = 0; dof < 3; ++dof) velocities[3 * k + dof] = state.velocities[k][dof];
+    for (int dof = 0; dof < kDiscDofs; ++dof)
+      velocities[kDiscDofs * k + dof] = state.velocities[k][dof];
   }
   std::vector<double> centres(2 * contactors), radii(contactors);
   std::vector<long long> owners(contactors), phases(contactors);
@@ -300,7 +301,7 @@ void RunOutput::snapshot(const BodyState& state, int step, double time) {
               positions.data());
   write_array(path_, g, "angles", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, bodies, 0,
               state.angles.data());
-  write_array(path_, g, "velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, bodies, 3,
+  write_array(path_, g, "velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, bodies, kDiscDofs,
               velocities.data());
   write_array(path_, g, "contactor_centres", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, contactors, 2,
               centres.data());
