@@ -50,7 +50,7 @@ std::shared_ptr<InteractionTable> bond_table(const BondSceneParameters& paramete
                                              const CohesiveZoneParameters& bond) {
   auto table = std::make_shared<InteractionTable>(1, parameters.depth);
   try {
-    table->set(0, 0, {0.0, bond, std::nullopt});
+    table->set(0, 0, {0.0, cohesive_zone_bond(bond)});
   } catch (const Error& error) {
     throw Error(std::string("-scene bond (options -bond_stiffness, -bond_energy, "
                             "-bond_viscosity, -bond_cutoff): ") +
@@ -81,14 +81,14 @@ void measure_step(const BondSceneParameters& parameters, const Eigen::Vector2d& 
   result.shear.push_back(jump.y());
   result.traction_normal.push_back(traction.x());
   result.traction_shear.push_back(traction.y());
-  result.adhesion.push_back(contact.bond.adhesion);
+  result.adhesion.push_back(bond_of(contact).adhesion);
   result.energy += 0.5 * (traction + previous_traction).dot(jump - previous_jump);
   const double magnitude = traction.norm(), separation = jump.norm();
   if (!unloading && magnitude > result.peak_traction) {
     result.peak_traction = magnitude;
     result.peak_opening = separation;
   }
-  if (!unloading && separation > 1.5 * critical && contact.bond.active()) {
+  if (!unloading && separation > 1.5 * critical && bond_of(contact).active()) {
     const double softening = parameters.energy * parameters.energy /
                              (parameters.stiffness * separation * separation * separation);
     result.max_softening_deviation =
@@ -124,7 +124,7 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
       parameters.stepping.steps > 0 ? parameters.stepping.steps : kMaxStepsUntilBroken;
   // On the floor n = e_y, t = (−n_y, n_x) = −e_x: the shear jump along +x is −δ_t.
   const auto jump_of = [&](const PersistentContact& contact) -> Eigen::Vector2d {
-    return {stepper.current_gap(contact.key), -contact.bond.tangential_jump};
+    return {stepper.current_gap(contact.key), -bond_of(contact).tangential_jump};
   };
   const auto traction_of = [&](const PersistentContact& contact) -> Eigen::Vector2d {
     return {-contact.impulse.x() / (h * result.area), contact.impulse.y() / (h * result.area)};
@@ -158,7 +158,7 @@ BondSceneResult run_bond_scene(const BondSceneParameters& parameters, ContactSol
                    {"shear", jump.y()},
                    {"traction_normal", traction.x()},
                    {"traction_shear", traction.y()},
-                   {"adhesion", contact.bond.adhesion}});
+                   {"adhesion", bond_of(contact).adhesion}});
     measure_step(parameters, jump, traction, contact, unloading, previous_jump, previous_traction,
                  result);
     previous_jump = jump;
