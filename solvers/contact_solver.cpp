@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 namespace delassus {
 
@@ -28,17 +27,11 @@ const LogEvents& log_events() {
   return events;
 }
 
-std::string format_value(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 // Runs the option queries of `read` inside one PetscOptionsBegin/End block. A PetscCall in
 // the block that fails (a bad value: -cs_tol abc) returns before PetscOptionsEnd, which is what
-// frees the block's copies of its title and prefix (32 bytes per refused value, found by the
-// options fuzzer); so the queries run in `read` and the block is closed whether or not they
-// failed, and only then is their error passed on.
+// frees the block's copies of its title and prefix (32 bytes leak per refused value); so the
+// queries run in `read` and the block is closed whether or not they failed, and only then is
+// their error passed on.
 template <class Read>
 PetscErrorCode read_options_block(const std::string& prefix, const char* title, Read&& read) {
   PetscFunctionBeginUser;
@@ -344,7 +337,8 @@ void ContactSolver::view(PetscViewer viewer) const {
   PetscViewerASCIIPushTab(viewer);
   PetscViewerASCIIPrintf(viewer, "tolerance on the common error %g, maximum iterations %d\n",
                          tolerance_, max_iterations_);
-  if (max_seconds_ < 1e300) PetscViewerASCIIPrintf(viewer, "time budget %g s\n", max_seconds_);
+  if (max_seconds_ < no_time_budget)
+    PetscViewerASCIIPrintf(viewer, "time budget %g s\n", max_seconds_);
   PetscViewerASCIIPrintf(viewer, "initial guess %s\n",
                          initial_guess_nonzero_ ? "nonzero (warm start)" : "zero");
   strategy_->view(viewer);

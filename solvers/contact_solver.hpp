@@ -79,7 +79,7 @@ class ContactSolver {
   std::string type_ = "nsgs";
   double tolerance_ = 1e-8;
   int max_iterations_ = 10000;
-  double max_seconds_ = 1e300;
+  double max_seconds_ = no_time_budget;
   bool monitor_ = false;
   std::function<void(int, double)> monitor_callback_;
   bool converged_reason_ = false;

@@ -18,6 +18,9 @@ class Error : public std::runtime_error {
 // Throws Error with PETSc's own message for `code` and the expression that failed.
 [[noreturn]] void throw_petsc_error(PetscErrorCode code, const char* expression);
 
+// A number as a message shows it: the shortest text an ostream writes ("0.5", "1e-08").
+std::string format_value(double value);
+
 }  // namespace delassus
 
 // Calls a PETSc function; a non-zero error code becomes a delassus::Error.

@@ -18,6 +18,10 @@
 
 namespace delassus {
 
+// The time budget of a solve that has none (ContactSolver's default, inner solves of prox):
+// larger than any wall-clock time, and still finite so that it prints as a number.
+inline constexpr double no_time_budget = 1e300;
+
 // What the driver hands a strategy during a solve.
 class SolveContext {
  public:

@@ -164,6 +164,9 @@ class NormalMcp final : public LinearMcp {
 // (2) the start point puts s of contacts with r_n = 0 at that bound already, s = −sign(u_t).
 // Where μ = 0, s is pinned to [0, 0].
 class FrictionBoxMcp final : public BoxMcp {
+  // ε of the degeneracy safeguard, relative to the impulse scale ‖q‖∞ / max|W|.
+  static constexpr double normal_floor_ratio = 1e-10;
+
  public:
   explicit FrictionBoxMcp(const ContactProblem& problem)
       : problem_(problem),
@@ -183,7 +186,7 @@ class FrictionBoxMcp final : public BoxMcp {
     PetscReal q_size = 0.0, w_size = 0.0;
     DELASSUS_PETSC(VecNorm(problem.free_velocity(), NORM_INFINITY, &q_size));
     DELASSUS_PETSC(MatNorm(problem.delassus(), NORM_MAX, &w_size));
-    normal_floor_ = w_size > 0.0 ? 1e-10 * q_size / w_size : 0.0;
+    normal_floor_ = w_size > 0.0 ? normal_floor_ratio * q_size / w_size : 0.0;
 
     // The Jacobian's pattern is that of W's 2×2 blocks, complete: J_αβ = W_αβ D_β.
     std::vector<PetscInt> row_nonzeros(size_);

@@ -8,13 +8,20 @@
 
 namespace delassus {
 
-ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
-  const int d = problem.dimension();
+namespace {
+
+// Each contact's LcpForm, and offset[α], the first of contact α's unknowns (offset[contacts] = n).
+struct LawForms {
+  std::vector<LcpForm> forms;
+  std::vector<PetscInt> offset;
+};
+
+LawForms law_lcp_forms(const ContactProblem& problem) {
   const PetscInt contacts = problem.contacts();
   const auto friction = problem.friction();
-  std::vector<LcpForm> forms;
-  forms.reserve(contacts);
-  std::vector<PetscInt> offset(contacts + 1, 0);
+  LawForms result;
+  result.forms.reserve(contacts);
+  result.offset.assign(contacts + 1, 0);
   for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
     auto form = problem.law(alpha).lcp_form(friction[alpha]);
     if (!form)
@@ -29,12 +36,20 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
                   std::string(problem.law(alpha).name()) + " gives a slack offset of " +
                   std::to_string(slack_entries) + " entries; must be empty or " +
                   std::to_string(form->unknowns()) + " (its unknowns)");
-    offset[alpha + 1] = offset[alpha] + form->unknowns();
-    forms.push_back(std::move(*form));
+    result.offset[alpha + 1] = result.offset[alpha] + form->unknowns();
+    result.forms.push_back(std::move(*form));
   }
-  const PetscInt n = offset[contacts];
+  return result;
+}
 
-  // Blocks of W, dense per contact pair, give the pattern of M block for block.
+// M_αβ = C_α W_αβ P_β (+ D_α on the diagonal); the blocks of W, dense per contact pair, give
+// the pattern of M block for block.
+OwnedMat lcp_matrix(const ContactProblem& problem, const LawForms& laws) {
+  const int d = problem.dimension();
+  const PetscInt contacts = problem.contacts();
+  const auto& forms = laws.forms;
+  const auto& offset = laws.offset;
+  const PetscInt n = offset[contacts];
   const BlockRowMatrix delassus(problem.delassus(), d);
   std::vector<PetscInt> row_nonzeros(n, 0);
   for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
@@ -72,13 +87,17 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
   }
   DELASSUS_PETSC(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
   DELASSUS_PETSC(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
+  return matrix;
+}
 
-  // q + W e, e the stacked impulse offsets (one MatMult, only when some law has one).
+// q + W e, e the stacked impulse offsets (one MatMult, only when some law has one).
+std::vector<double> offset_free_velocity(const ContactProblem& problem, const LawForms& laws) {
+  const int d = problem.dimension();
   std::vector<double> q = vector_values(problem.free_velocity());
   std::vector<double> offset_values(problem.size(), 0.0);
   bool any_offset = false;
-  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
-    const Eigen::VectorXd& e = forms[alpha].impulse_offset;
+  for (PetscInt alpha = 0; alpha < problem.contacts(); ++alpha) {
+    const Eigen::VectorXd& e = laws.forms[alpha].impulse_offset;
     if (e.size() == 0) continue;
     if (e.size() != d)
       throw Error("contact " + std::to_string(alpha) + ": law " +
@@ -95,21 +114,37 @@ ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
     const std::vector<double> shift_values = vector_values(shift);
     for (std::size_t i = 0; i < q.size(); ++i) q[i] += shift_values[i];
   }
-  // q̂_α = C_α (q + W e)_α + c_α.
-  std::vector<double> lcp_constant(n);
-  for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
-    Eigen::VectorXd block = forms[alpha].slack_from_velocity *
-                            Eigen::Map<const Eigen::VectorXd>(q.data() + alpha * d, d);
-    if (forms[alpha].slack_offset.size() > 0) block += forms[alpha].slack_offset;
-    std::copy(block.data(), block.data() + block.size(), lcp_constant.begin() + offset[alpha]);
+  return q;
+}
+
+// q̂_α = C_α (q + W e)_α + c_α.
+std::vector<double> lcp_constant(const ContactProblem& problem, const LawForms& laws) {
+  const int d = problem.dimension();
+  const std::vector<double> q = offset_free_velocity(problem, laws);
+  std::vector<double> constant(laws.offset.back());
+  for (PetscInt alpha = 0; alpha < problem.contacts(); ++alpha) {
+    const LcpForm& form = laws.forms[alpha];
+    Eigen::VectorXd block =
+        form.slack_from_velocity * Eigen::Map<const Eigen::VectorXd>(q.data() + alpha * d, d);
+    if (form.slack_offset.size() > 0) block += form.slack_offset;
+    std::copy(block.data(), block.data() + block.size(), constant.begin() + laws.offset[alpha]);
   }
-  ContactLcp form{LcpProblem(std::move(matrix), vector_from_values(lcp_constant, 1)),
-                  std::move(offset),
+  return constant;
+}
+
+}  // namespace
+
+ContactLcp contact_problem_as_lcp(const ContactProblem& problem) {
+  LawForms laws = law_lcp_forms(problem);
+  OwnedMat matrix = lcp_matrix(problem, laws);
+  const std::vector<double> constant = lcp_constant(problem, laws);
+  ContactLcp form{LcpProblem(std::move(matrix), vector_from_values(constant, 1)),
+                  std::move(laws.offset),
                   {},
                   {}};
-  form.impulse_from_unknowns.reserve(contacts);
-  form.impulse_offset.reserve(contacts);
-  for (auto& law_form : forms) {
+  form.impulse_from_unknowns.reserve(problem.contacts());
+  form.impulse_offset.reserve(problem.contacts());
+  for (auto& law_form : laws.forms) {
     form.impulse_from_unknowns.push_back(std::move(law_form.impulse_from_unknowns));
     form.impulse_offset.push_back(std::move(law_form.impulse_offset));
   }

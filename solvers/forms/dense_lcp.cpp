@@ -43,38 +43,58 @@ StrategyOutcome size_refusal(PetscInt n, PetscInt max_size, const std::string& s
 
 }  // namespace
 
-StrategyOutcome solve_lcp_densely(const LcpProblem& problem, Vec unknowns, SolveContext& context,
-                                  PetscInt max_size, const std::string& size_option,
-                                  const DenseLcpMethod& method) {
-  if (problem.size() > max_size) return size_refusal(problem.size(), max_size, size_option);
+StrategyOutcome DenseLcpStrategy::solve_copy(const LcpProblem& problem, Vec unknowns,
+                                             SolveContext& context, bool& refused) const {
+  refused = problem.size() > max_size_;
+  if (refused) return size_refusal(problem.size(), max_size_, option_name("max_size"));
   const DenseLcp lcp = dense_lcp(problem);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(problem.size());
-  const StrategyOutcome outcome = method(lcp, z, context);
+  const StrategyOutcome outcome = solve_dense(lcp, z, context);
   PetscScalar* values = nullptr;
   DELASSUS_PETSC(VecGetArray(unknowns, &values));
   std::copy(z.data(), z.data() + z.size(), values);
   DELASSUS_PETSC(VecRestoreArray(unknowns, &values));
-  context.measure_error(unknowns, outcome.iterations);
   return outcome;
 }
 
-StrategyOutcome solve_contact_problem_densely(const ContactProblem& problem, Vec impulse,
-                                              SolveContext& context, PetscInt max_size,
-                                              const std::string& size_option,
-                                              const DenseLcpMethod& method) {
+StrategyOutcome DenseLcpStrategy::solve_lcp(const LcpProblem& problem, Vec unknowns,
+                                            SolveContext& context) {
+  bool refused = false;
+  const StrategyOutcome outcome = solve_copy(problem, unknowns, context, refused);
+  if (!refused) context.measure_error(unknowns, outcome.iterations);
+  return outcome;
+}
+
+StrategyOutcome DenseLcpStrategy::solve(const ContactProblem& problem, Vec impulse,
+                                        SolveContext& context) {
   const ContactLcp form = contact_problem_as_lcp(problem);
-  if (form.lcp.size() > max_size) return size_refusal(form.lcp.size(), max_size, size_option);
-  const DenseLcp lcp = dense_lcp(form.lcp);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(form.lcp.size());
-  const StrategyOutcome outcome = method(lcp, z, context);
   OwnedVec unknowns = create_lcp_vector(form.lcp);
-  PetscScalar* values = nullptr;
-  DELASSUS_PETSC(VecGetArray(unknowns, &values));
-  std::copy(z.data(), z.data() + z.size(), values);
-  DELASSUS_PETSC(VecRestoreArray(unknowns, &values));
+  bool refused = false;
+  const StrategyOutcome outcome = solve_copy(form.lcp, unknowns, context, refused);
+  if (refused) return outcome;
   impulse_from_lcp_unknowns(form, unknowns, impulse);
   context.measure_error(impulse, outcome.iterations);
   return outcome;
+}
+
+PetscErrorCode DenseLcpStrategy::read_max_size(PetscOptionItems* PetscOptionsObject,
+                                               const char* help, const char* manual) {
+  PetscFunctionBeginUser;
+  PetscBool flag = PETSC_FALSE;
+  PetscInt max_size = max_size_;
+  PetscCall(
+      PetscOptionsInt(option_name("max_size").c_str(), help, manual, max_size, &max_size, &flag));
+  max_size_ = max_size;
+  PetscFunctionReturn(0);
+}
+
+void DenseLcpStrategy::check_max_size(PetscInt largest) const {
+  if (largest == 0 && max_size_ < 1)
+    throw Error("option " + option_name("max_size") + ": value " + std::to_string(max_size_) +
+                " is not allowed; must be >= 1");
+  if (largest > 0 && (max_size_ < 1 || max_size_ > largest))
+    throw Error("option " + option_name("max_size") + ": value " + std::to_string(max_size_) +
+                " is not allowed; must be in [1, " + std::to_string(largest) + "]");
 }
 
 }  // namespace delassus

@@ -16,10 +16,10 @@
 #include "solvers/forms/dense_lcp.hpp"
 #include "solvers/solver_strategy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
 
 namespace delassus {
 
@@ -27,39 +27,84 @@ namespace {
 
 constexpr int largest_enumeration = 30;  // 2³⁰ bases is already hours of LU factorisations
 
-std::string format_value(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 // Fixed maximum sizes: the per-basis matrices live on the stack, no heap traffic per basis.
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, largest_enumeration,
                                   largest_enumeration>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, largest_enumeration, 1>;
 
-class EnumerativeStrategy final : public SolverStrategy {
+// One complementary basis at a time: z_S from M_SS z_S = −q_S, the rest of z zero.
+class BasisCandidate {
  public:
+  // For subset S (bit i set: z_i basic): true when z_S solves its system and z, w pass the sign
+  // test within `tolerance`; then `candidate` holds z (negative rounding clipped to 0).
+  bool solve(const DenseLcp& lcp, std::uint64_t subset, double tolerance,
+             Eigen::VectorXd& candidate) {
+    const int n = static_cast<int>(lcp.constant.size());
+    size_ = 0;
+    for (int i = 0; i < n; ++i)
+      if (subset >> i & 1) members_[size_++] = i;
+    block_.resize(size_, size_);
+    right_.resize(size_);
+    for (int a = 0; a < size_; ++a) {
+      right_[a] = -lcp.constant[members_[a]];
+      for (int b = 0; b < size_; ++b) block_(a, b) = lcp.matrix(members_[a], members_[b]);
+    }
+    if (size_ > 0) {
+      factorisation_.compute(block_);
+      solution_ = factorisation_.solve(right_);
+      // A singular M_SS counts only if M_SS z_S = −q_S really holds.
+      if (!solution_.allFinite() ||
+          (block_ * solution_ - right_).norm() > tolerance * (1.0 + solution_.norm()))
+        return false;
+    } else {
+      solution_.resize(0);
+    }
+    bool feasible = true;
+    for (int a = 0; a < size_ && feasible; ++a) feasible = solution_[a] >= -tolerance;
+    candidate.setZero();
+    for (int a = 0; a < size_; ++a) candidate[members_[a]] = std::max(solution_[a], 0.0);
+    for (int i = 0, a = 0; i < n && feasible; ++i) {
+      if (a < size_ && members_[a] == i) {
+        ++a;
+        continue;
+      }
+      double slack = lcp.constant[i];
+      for (int b = 0; b < size_; ++b) slack += lcp.matrix(i, members_[b]) * solution_[b];
+      feasible = slack >= -tolerance;
+    }
+    return feasible;
+  }
+
+  // |S| of the last basis solved.
+  int size() const { return size_; }
+
+ private:
+  int members_[largest_enumeration];
+  int size_ = 0;
+  SmallMatrix block_;
+  SmallVector right_, solution_;
+  Eigen::FullPivLU<SmallMatrix> factorisation_;
+};
+
+class EnumerativeStrategy final : public DenseLcpStrategy {
+ public:
+  EnumerativeStrategy() : DenseLcpStrategy(default_max_size) {}
+
   std::string_view type() const override { return "enum"; }
 
   PetscErrorCode set_from_options(PetscOptionItems* PetscOptionsObject) override {
     PetscFunctionBeginUser;
     PetscBool flag = PETSC_FALSE;
-    PetscInt max_size = max_size_;
-    PetscCall(PetscOptionsInt(option_name("max_size").c_str(),
-                              "Largest LCP (unknowns) enumerated: 2^n bases, at most 30", "Enum",
-                              max_size, &max_size, &flag));
+    PetscCall(read_max_size(PetscOptionsObject,
+                            "Largest LCP (unknowns) enumerated: 2^n bases, at most 30", "Enum"));
     PetscCall(PetscOptionsReal(option_name("sign_tol").c_str(),
                                "Accept z >= -tol (1 + |q|_inf) and w >= -tol (1 + |q|_inf)", "Enum",
                                sign_tolerance_, &sign_tolerance_, &flag));
-    max_size_ = max_size;
     PetscFunctionReturn(0);
   }
 
   void check_options() const override {
-    if (max_size_ < 1 || max_size_ > largest_enumeration)
-      throw Error("option " + option_name("max_size") + ": value " + std::to_string(max_size_) +
-                  " is not allowed; must be in [1, " + std::to_string(largest_enumeration) + "]");
+    check_max_size(largest_enumeration);
     if (!(sign_tolerance_ >= 0.0 && sign_tolerance_ < 1.0))
       throw Error("option " + option_name("sign_tol") + ": value " + format_value(sign_tolerance_) +
                   " is not allowed; must be in [0, 1)");
@@ -69,29 +114,15 @@ class EnumerativeStrategy final : public SolverStrategy {
     PetscViewerASCIIPrintf(viewer,
                            "Enumeration of the 2^n complementary bases: up to %lld unknowns, "
                            "sign tolerance %g (1 + |q|_inf)\n",
-                           static_cast<long long>(max_size_), sign_tolerance_);
-  }
-
-  bool solves_lcp() const override { return true; }
-
-  StrategyOutcome solve_lcp(const LcpProblem& problem, Vec unknowns,
-                            SolveContext& context) override {
-    return solve_lcp_densely(problem, unknowns, context, max_size_, option_name("max_size"),
-                             [this](const DenseLcp& lcp, Eigen::VectorXd& z, SolveContext& c) {
-                               return enumerate(lcp, z, c);
-                             });
-  }
-
-  StrategyOutcome solve(const ContactProblem& problem, Vec impulse,
-                        SolveContext& context) override {
-    return solve_contact_problem_densely(problem, impulse, context, max_size_,
-                                         option_name("max_size"),
-                                         [this](const DenseLcp& lcp, Eigen::VectorXd& z,
-                                                SolveContext& c) { return enumerate(lcp, z, c); });
+                           static_cast<long long>(max_size()), sign_tolerance_);
   }
 
  private:
-  StrategyOutcome enumerate(const DenseLcp& lcp, Eigen::VectorXd& z, SolveContext& context) const {
+  // 2²⁰ ≈ 10⁶ bases, each a small LU.
+  static constexpr PetscInt default_max_size = 20;
+
+  StrategyOutcome solve_dense(const DenseLcp& lcp, Eigen::VectorXd& z,
+                              SolveContext& context) const override {
     const int n = static_cast<int>(lcp.constant.size());
     const double tolerance =
         sign_tolerance_ * (1.0 + (n > 0 ? lcp.constant.cwiseAbs().maxCoeff() : 0.0));
@@ -101,10 +132,7 @@ class EnumerativeStrategy final : public SolverStrategy {
     Eigen::VectorXd candidate(n);
     double best_error = std::numeric_limits<double>::infinity();
     std::uint64_t sign_feasible = 0;
-    int members[largest_enumeration];
-    SmallMatrix block;
-    SmallVector right, solution;
-    Eigen::FullPivLU<SmallMatrix> factorisation;
+    BasisCandidate basis;
 
     std::uint64_t examined = 0;
     for (std::uint64_t subset = 0; subset < bases; ++subset) {
@@ -121,39 +149,7 @@ class EnumerativeStrategy final : public SolverStrategy {
         break;
       }
       ++examined;
-      int size = 0;
-      for (int i = 0; i < n; ++i)
-        if (subset >> i & 1) members[size++] = i;
-      block.resize(size, size);
-      right.resize(size);
-      for (int a = 0; a < size; ++a) {
-        right[a] = -lcp.constant[members[a]];
-        for (int b = 0; b < size; ++b) block(a, b) = lcp.matrix(members[a], members[b]);
-      }
-      if (size > 0) {
-        factorisation.compute(block);
-        solution = factorisation.solve(right);
-        // A singular M_SS counts only if M_SS z_S = −q_S really holds.
-        if (!solution.allFinite() ||
-            (block * solution - right).norm() > tolerance * (1.0 + solution.norm()))
-          continue;
-      } else {
-        solution.resize(0);
-      }
-      bool feasible = true;
-      for (int a = 0; a < size && feasible; ++a) feasible = solution[a] >= -tolerance;
-      candidate.setZero();
-      for (int a = 0; a < size; ++a) candidate[members[a]] = std::max(solution[a], 0.0);
-      for (int i = 0, a = 0; i < n && feasible; ++i) {
-        if (a < size && members[a] == i) {
-          ++a;
-          continue;
-        }
-        double slack = lcp.constant[i];
-        for (int b = 0; b < size; ++b) slack += lcp.matrix(i, members[b]) * solution[b];
-        feasible = slack >= -tolerance;
-      }
-      if (!feasible) continue;
+      if (!basis.solve(lcp, subset, tolerance, candidate)) continue;
       ++sign_feasible;
       const double error = dense_lcp_error(lcp, candidate);
       if (error < best_error) {
@@ -163,7 +159,7 @@ class EnumerativeStrategy final : public SolverStrategy {
       if (error <= context.tolerance()) {
         outcome.reason = ConvergedReason::converged_error_tol;
         outcome.message = "complementary basis " + std::to_string(examined) + " of " +
-                          std::to_string(bases) + " (|S| = " + std::to_string(size) + ")";
+                          std::to_string(bases) + " (|S| = " + std::to_string(basis.size()) + ")";
         break;
       }
     }
@@ -179,7 +175,6 @@ class EnumerativeStrategy final : public SolverStrategy {
     return outcome;
   }
 
-  PetscInt max_size_ = 20;
   double sign_tolerance_ = 1e-10;
 };
 

@@ -23,6 +23,81 @@ namespace delassus {
 
 namespace {
 
+// Shrinks of ρ tried in one predictor at most: τ⁶⁰ ≈ 3e-11 for the default τ = 2/3.
+constexpr int max_step_reductions = 60;
+
+// One extra-gradient iteration on a problem, with its scratch vectors: velocity holds
+// u(r) = W r + q of the current iterate between iterations.
+class ExtraGradientStep {
+ public:
+  explicit ExtraGradientStep(const ContactProblem& problem)
+      : velocity(create_impulse_vector(problem)),
+        problem_(problem),
+        trial_(create_impulse_vector(problem)),
+        trial_velocity_(create_impulse_vector(problem)),
+        difference_(create_impulse_vector(problem)),
+        shifted_(problem.dimension()),
+        projected_residual_(problem.dimension()) {}
+
+  void compute_velocity(Vec r, Vec u) const {
+    DELASSUS_PETSC(MatMultAdd(problem_.delassus(), r, problem_.free_velocity(), u));
+  }
+
+  // Predictor r̄ with the step rule (ρ shrinks by τ until the local Lipschitz test holds), then
+  // the corrector from r with the velocity at r̄ into `impulse`. Returns ρ‖u(r) − u(r̄)‖ / ‖r − r̄‖.
+  double take(Vec impulse, double& rho, double lipschitz, double shrink) {
+    double step_ratio = 0.0;
+    for (int attempt = 0; attempt < max_step_reductions; ++attempt) {
+      project_step(impulse, velocity, rho, trial_);
+      compute_velocity(trial_, trial_velocity_);
+      const double moved = distance(impulse, trial_);
+      const double changed = distance(velocity, trial_velocity_);
+      step_ratio = moved > 0.0 ? rho * changed / moved : 0.0;
+      if (step_ratio <= lipschitz) break;
+      rho *= shrink;
+    }
+    project_step(impulse, trial_velocity_, rho, trial_);
+    DELASSUS_PETSC(VecCopy(trial_, impulse));
+    compute_velocity(impulse, velocity);
+    return step_ratio;
+  }
+
+  OwnedVec velocity;
+
+ private:
+  // out = P_K(from − ρ û(at)), û from the velocity u(at) = W at + q.
+  void project_step(Vec from, Vec at_velocity, double step, Vec out) {
+    const PetscScalar *r = nullptr, *u = nullptr;
+    PetscScalar* result = nullptr;
+    DELASSUS_PETSC(VecGetArrayRead(from, &r));
+    DELASSUS_PETSC(VecGetArrayRead(at_velocity, &u));
+    DELASSUS_PETSC(VecGetArray(out, &result));
+    const int d = problem_.dimension();
+    const auto friction = problem_.friction();
+    for (PetscInt alpha = 0; alpha < problem_.contacts(); ++alpha) {
+      for (int k = 0; k < d; ++k) shifted_[k] = step * u[alpha * d + k];
+      problem_.law(alpha).natural_map_residual(r + alpha * d, shifted_.data(), friction[alpha],
+                                               projected_residual_.data());
+      for (int k = 0; k < d; ++k) result[alpha * d + k] = r[alpha * d + k] - projected_residual_[k];
+    }
+    DELASSUS_PETSC(VecRestoreArray(out, &result));
+    DELASSUS_PETSC(VecRestoreArrayRead(at_velocity, &u));
+    DELASSUS_PETSC(VecRestoreArrayRead(from, &r));
+  }
+
+  // Euclidean distance of two vectors (the step test compares u = W r + q, F without its shift).
+  double distance(Vec a, Vec b) {
+    PetscReal norm = 0.0;
+    DELASSUS_PETSC(VecWAXPY(difference_, -1.0, b, a));
+    DELASSUS_PETSC(VecNorm(difference_, NORM_2, &norm));
+    return static_cast<double>(norm);
+  }
+
+  const ContactProblem& problem_;
+  OwnedVec trial_, trial_velocity_, difference_;
+  std::vector<double> shifted_, projected_residual_;
+};
+
 class ExtraGradientStrategy final : public SolverStrategy {
  public:
   std::string_view type() const override { return "eg"; }
@@ -68,71 +143,15 @@ class ExtraGradientStrategy final : public SolverStrategy {
 
   StrategyOutcome solve(const ContactProblem& problem, Vec impulse,
                         SolveContext& context) override {
-    OwnedVec velocity = create_impulse_vector(problem), trial = create_impulse_vector(problem),
-             trial_velocity = create_impulse_vector(problem);
-    double rho = rho_;
-    if (rho == 0.0) {
-      OwnedVec diagonal = create_impulse_vector(problem);
-      DELASSUS_PETSC(MatGetDiagonal(problem.delassus(), diagonal));
-      PetscReal largest = 0.0;
-      DELASSUS_PETSC(VecNorm(diagonal, NORM_INFINITY, &largest));
-      rho = largest > 0.0 ? 1.0 / largest : 1.0;
-    }
-    std::vector<double> shifted(problem.dimension()), projected_residual(problem.dimension());
-
-    // out = P_K(from − ρ û(at)), û from the velocity u(at) = W at + q.
-    auto project_step = [&](Vec from, Vec at_velocity, double step, Vec out) {
-      const PetscScalar *r = nullptr, *u = nullptr;
-      PetscScalar* result = nullptr;
-      DELASSUS_PETSC(VecGetArrayRead(from, &r));
-      DELASSUS_PETSC(VecGetArrayRead(at_velocity, &u));
-      DELASSUS_PETSC(VecGetArray(out, &result));
-      const int d = problem.dimension();
-      const auto friction = problem.friction();
-      for (PetscInt alpha = 0; alpha < problem.contacts(); ++alpha) {
-        for (int k = 0; k < d; ++k) shifted[k] = step * u[alpha * d + k];
-        problem.law(alpha).natural_map_residual(r + alpha * d, shifted.data(), friction[alpha],
-                                                projected_residual.data());
-        for (int k = 0; k < d; ++k)
-          result[alpha * d + k] = r[alpha * d + k] - projected_residual[k];
-      }
-      DELASSUS_PETSC(VecRestoreArray(out, &result));
-      DELASSUS_PETSC(VecRestoreArrayRead(at_velocity, &u));
-      DELASSUS_PETSC(VecRestoreArrayRead(from, &r));
-    };
-    auto compute_velocity = [&](Vec r, Vec u) {
-      DELASSUS_PETSC(MatMultAdd(problem.delassus(), r, problem.free_velocity(), u));
-    };
-    // Euclidean distance of two vectors (the step test compares u = W r + q, F without its shift).
-    OwnedVec difference = create_impulse_vector(problem);
-    auto distance = [&](Vec a, Vec b) {
-      PetscReal norm = 0.0;
-      DELASSUS_PETSC(VecWAXPY(difference, -1.0, b, a));
-      DELASSUS_PETSC(VecNorm(difference, NORM_2, &norm));
-      return static_cast<double>(norm);
-    };
-
+    ExtraGradientStep steps(problem);
+    double rho = initial_rho(problem);
     StrategyOutcome outcome;
     outcome.reason = ConvergedReason::diverged_max_it;
-    compute_velocity(impulse, velocity);
+    steps.compute_velocity(impulse, steps.velocity);
     for (int iteration = 1; iteration <= context.max_iterations(); ++iteration) {
-      // Predictor with the step rule: shrink ρ until the local Lipschitz test holds.
-      double step_ratio = 0.0;
-      for (int attempt = 0; attempt < 60; ++attempt) {
-        project_step(impulse, velocity, rho, trial);
-        compute_velocity(trial, trial_velocity);
-        const double moved = distance(impulse, trial);
-        const double changed = distance(velocity, trial_velocity);
-        step_ratio = moved > 0.0 ? rho * changed / moved : 0.0;
-        if (step_ratio <= lipschitz_) break;
-        rho *= shrink_;
-      }
-      // Corrector from r with the velocity at r̄.
-      project_step(impulse, trial_velocity, rho, trial);
-      DELASSUS_PETSC(VecCopy(trial, impulse));
-      compute_velocity(impulse, velocity);
+      const double step_ratio = steps.take(impulse, rho, lipschitz_, shrink_);
       outcome.iterations = iteration;
-      if (step_ratio < 0.5 * lipschitz_) rho /= shrink_;
+      if (step_ratio < easy_step_fraction * lipschitz_) rho /= shrink_;
 
       PetscReal norm = 0.0;
       DELASSUS_PETSC(VecNorm(impulse, NORM_2, &norm));
@@ -159,6 +178,19 @@ class ExtraGradientStrategy final : public SolverStrategy {
   }
 
  private:
+  // A step ratio below this fraction of L makes the next step longer (ρ ← ρ / τ).
+  static constexpr double easy_step_fraction = 0.5;
+
+  // -cs_eg_rho, or with 0 the inverse of W's largest diagonal entry (1 if W's diagonal is 0).
+  double initial_rho(const ContactProblem& problem) const {
+    if (rho_ != 0.0) return rho_;
+    OwnedVec diagonal = create_impulse_vector(problem);
+    DELASSUS_PETSC(MatGetDiagonal(problem.delassus(), diagonal));
+    PetscReal largest = 0.0;
+    DELASSUS_PETSC(VecNorm(diagonal, NORM_INFINITY, &largest));
+    return largest > 0.0 ? 1.0 / largest : 1.0;
+  }
+
   double rho_ = 0.0;
   double shrink_ = 2.0 / 3.0;
   double lipschitz_ = 0.9;

@@ -66,12 +66,6 @@ const char* const kRhoKinds[] = {"fixed", "diagonal"};
 const char* const kLineSearches[] = {"armijo", "nonmonotone", "goldstein"};
 const char* const kFormulations[] = {"ac", "fb"};
 
-std::string format_value(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 // J = A + B W on a fixed pattern: W's blocks plus the diagonal blocks, every block dense.
 class NewtonJacobian {
  public:
@@ -155,6 +149,54 @@ class NewtonJacobian {
   OwnedMat matrix_;
   std::vector<PetscInt> row_start_;
   std::vector<PetscInt> column_;
+};
+
+// Φ(r) = φ(r, W r + q) contact by contact, with the blocks A, B of its generalized Jacobian
+// (row-major, Dim² entries per contact) left in `a` and `b` for the Jacobian's fill.
+template <int Dim>
+class NewtonResidual {
+ public:
+  NewtonResidual(const ContactProblem& problem, std::vector<double> rho, bool fischer_burmeister)
+      : a(static_cast<std::size_t>(problem.contacts()) * Dim * Dim),
+        b(static_cast<std::size_t>(problem.contacts()) * Dim * Dim),
+        problem_(problem),
+        rho_(std::move(rho)),
+        fischer_burmeister_(fischer_burmeister),
+        velocity_(create_impulse_vector(problem)) {}
+
+  // Φ(r) into `out` (and A, B into a, b); returns θ = ½‖Φ‖².
+  double operator()(Vec r_vec, Vec out) {
+    const auto friction = problem_.friction();
+    DELASSUS_PETSC(MatMultAdd(problem_.delassus(), r_vec, problem_.free_velocity(), velocity_));
+    const PetscScalar *r = nullptr, *u = nullptr;
+    PetscScalar* phi = nullptr;
+    DELASSUS_PETSC(VecGetArrayRead(r_vec, &r));
+    DELASSUS_PETSC(VecGetArrayRead(velocity_, &u));
+    DELASSUS_PETSC(VecGetArray(out, &phi));
+    double squared = 0.0;
+    for (PetscInt alpha = 0; alpha < problem_.contacts(); ++alpha) {
+      const PetscInt at = alpha * Dim;
+      if (fischer_burmeister_)
+        problem_.law(alpha).fischer_burmeister(r + at, u + at, friction[alpha], phi + at,
+                                               a.data() + at * Dim, b.data() + at * Dim);
+      else
+        problem_.law(alpha).alart_curnier(r + at, u + at, friction[alpha], rho_.data() + at,
+                                          phi + at, a.data() + at * Dim, b.data() + at * Dim);
+      for (int k = 0; k < Dim; ++k) squared += phi[at + k] * phi[at + k];
+    }
+    DELASSUS_PETSC(VecRestoreArray(out, &phi));
+    DELASSUS_PETSC(VecRestoreArrayRead(velocity_, &u));
+    DELASSUS_PETSC(VecRestoreArrayRead(r_vec, &r));
+    return 0.5 * squared;
+  }
+
+  std::vector<double> a, b;
+
+ private:
+  const ContactProblem& problem_;
+  std::vector<double> rho_;
+  bool fischer_burmeister_;
+  OwnedVec velocity_;
 };
 
 class SemismoothNewtonStrategy final : public SolverStrategy {
@@ -312,42 +354,12 @@ class SemismoothNewtonStrategy final : public SolverStrategy {
 
   template <int Dim>
   StrategyOutcome run(const ContactProblem& problem, Vec impulse, SolveContext& context) {
-    const PetscInt contacts = problem.contacts();
     const BlockRowMatrix delassus(problem.delassus(), Dim);
-    set_up_linear_solver(delassus, contacts);
-    const std::vector<double> rho = weights<Dim>(delassus);
-    const bool fischer_burmeister = choice("formulation", formulation_, kFormulations) == 1;
-    std::vector<double> a(static_cast<std::size_t>(contacts) * Dim * Dim),
-        b(static_cast<std::size_t>(contacts) * Dim * Dim);
-    const auto friction = problem.friction();
-    OwnedVec velocity = create_impulse_vector(problem), residual = create_impulse_vector(problem),
-             direction = create_impulse_vector(problem), trial = create_impulse_vector(problem),
-             work = create_impulse_vector(problem);
-
-    // Φ(r) into `out` (and A, B into a, b); returns θ = ½‖Φ‖².
-    auto evaluate = [&](Vec r_vec, Vec out) {
-      DELASSUS_PETSC(MatMultAdd(problem.delassus(), r_vec, problem.free_velocity(), velocity));
-      const PetscScalar *r = nullptr, *u = nullptr;
-      PetscScalar* phi = nullptr;
-      DELASSUS_PETSC(VecGetArrayRead(r_vec, &r));
-      DELASSUS_PETSC(VecGetArrayRead(velocity, &u));
-      DELASSUS_PETSC(VecGetArray(out, &phi));
-      double squared = 0.0;
-      for (PetscInt alpha = 0; alpha < contacts; ++alpha) {
-        const PetscInt at = alpha * Dim;
-        if (fischer_burmeister)
-          problem.law(alpha).fischer_burmeister(r + at, u + at, friction[alpha], phi + at,
-                                                a.data() + at * Dim, b.data() + at * Dim);
-        else
-          problem.law(alpha).alart_curnier(r + at, u + at, friction[alpha], rho.data() + at,
-                                           phi + at, a.data() + at * Dim, b.data() + at * Dim);
-        for (int k = 0; k < Dim; ++k) squared += phi[at + k] * phi[at + k];
-      }
-      DELASSUS_PETSC(VecRestoreArray(out, &phi));
-      DELASSUS_PETSC(VecRestoreArrayRead(velocity, &u));
-      DELASSUS_PETSC(VecRestoreArrayRead(r_vec, &r));
-      return 0.5 * squared;
-    };
+    set_up_linear_solver(delassus, problem.contacts());
+    NewtonResidual<Dim> residual_at(problem, weights<Dim>(delassus),
+                                    choice("formulation", formulation_, kFormulations) == 1);
+    OwnedVec residual = create_impulse_vector(problem), direction = create_impulse_vector(problem),
+             trial = create_impulse_vector(problem), work = create_impulse_vector(problem);
 
     StrategyOutcome outcome;
     outcome.reason = ConvergedReason::diverged_max_it;
@@ -358,7 +370,7 @@ class SemismoothNewtonStrategy final : public SolverStrategy {
     const LineSearch line_search_kind = line_search();
     std::deque<double> recent;  // last merits, for the non-monotone test
     for (int iteration = 1; iteration <= context.max_iterations(); ++iteration) {
-      const double merit = evaluate(impulse, residual);
+      const double merit = residual_at(impulse, residual);
       if (!std::isfinite(merit)) {
         outcome.reason = ConvergedReason::diverged_nan;
         outcome.message = "NaN or Inf in the residual at iteration " + std::to_string(iteration);
@@ -367,70 +379,19 @@ class SemismoothNewtonStrategy final : public SolverStrategy {
       recent.push_back(merit);
       while (static_cast<int>(recent.size()) > memory_) recent.pop_front();
 
-      jacobian_->fill<Dim>(delassus, a, b);
-      DELASSUS_PETSC(VecScale(residual, -1.0));  // right-hand side −Φ
-      // Some factor packages (KLU) report a singular matrix as an error, not as a PC failure.
-      try {
-        DELASSUS_PETSC(KSPSolve(ksp_, residual, direction));
-      } catch (const Error& failure) {
-        outcome.reason = ConvergedReason::diverged_breakdown;
-        outcome.message =
-            "linear solve failed at iteration " + std::to_string(iteration) + ": " + failure.what();
-        return outcome;
-      }
-      DELASSUS_PETSC(VecScale(residual, -1.0));
-      KSPConvergedReason ksp_reason = KSP_CONVERGED_ITERATING;
-      DELASSUS_PETSC(KSPGetConvergedReason(ksp_, &ksp_reason));
-      if (ksp_reason < 0) {
-        outcome.reason = ConvergedReason::diverged_breakdown;
-        outcome.message = "linear solve failed at iteration " + std::to_string(iteration) +
-                          ": KSP reason " + KSPConvergedReasons[ksp_reason];
-        if (ksp_reason == KSP_DIVERGED_PC_FAILED) {
-          PC pc = nullptr;
-          PCFailedReason pc_reason = PC_NOERROR;
-          DELASSUS_PETSC(KSPGetPC(ksp_, &pc));
-          DELASSUS_PETSC(PCGetFailedReason(pc, &pc_reason));
-          outcome.message += std::string(" (") + PCFailedReasons[pc_reason] + ")";
-        }
-        return outcome;
-      }
-      // Slope of θ along d: Φᵀ J d.
-      PetscScalar slope = 0.0;
-      DELASSUS_PETSC(MatMult(jacobian_->matrix(), direction, work));
-      DELASSUS_PETSC(VecDot(work, residual, &slope));
-      if (!(slope < 0.0)) {
-        DELASSUS_PETSC(MatMultTranspose(jacobian_->matrix(), residual, direction));
-        DELASSUS_PETSC(VecScale(direction, -1.0));
-        PetscReal norm = 0.0;
-        DELASSUS_PETSC(VecNorm(direction, NORM_2, &norm));
-        slope = -norm * norm;
-      }
+      jacobian_->fill<Dim>(delassus, residual_at.a, residual_at.b);
+      if (!newton_direction(residual, direction, iteration, outcome)) return outcome;
+      const double slope = descent_slope(residual, direction, work);
       const double reference = line_search_kind == LineSearch::nonmonotone
                                    ? *std::max_element(recent.begin(), recent.end())
                                    : merit;
-      double step = 1.0, low = 0.0, high = 1.0;
-      bool accepted = false;
-      double trial_merit = merit;
-      for (int reduction = 0; reduction <= max_line_search_steps_; ++reduction) {
-        DELASSUS_PETSC(VecWAXPY(trial, step, direction, impulse));
-        trial_merit = evaluate(trial, work);
-        if (std::isfinite(trial_merit) && trial_merit <= reference + sufficient_ * step * slope) {
-          if (line_search_kind != LineSearch::goldstein || step == 1.0 ||
-              trial_merit >= merit + (1.0 - sufficient_) * step * slope) {
-            accepted = true;
-            break;
-          }
-          low = step;  // Goldstein: too short a step, move up towards the last too-long one
-        } else {
-          high = step;
-        }
-        step = line_search_kind == LineSearch::goldstein ? 0.5 * (low + high) : 0.5 * step;
-      }
-      if (!accepted) {
+      const LineSearchResult step =
+          search_line(residual_at, impulse, direction, trial, work, merit, reference, slope);
+      if (!step.accepted) {
         outcome.reason = ConvergedReason::diverged_breakdown;
         std::ostringstream text;
         text << "line search failed at iteration " << iteration << ", merit " << merit << ", slope "
-             << slope << ", last trial merit " << trial_merit << " at step " << step;
+             << slope << ", last trial merit " << step.trial_merit << " at step " << step.step;
         outcome.message = text.str();
         return outcome;
       }
@@ -448,6 +409,87 @@ class SemismoothNewtonStrategy final : public SolverStrategy {
     }
     outcome.message = "no convergence in " + std::to_string(outcome.iterations) + " Newton steps";
     return outcome;
+  }
+
+  // d from J d = −Φ (`residual` holds Φ, and holds it again on return). False, with the reason
+  // in `outcome`, when the linear solve fails.
+  bool newton_direction(Vec residual, Vec direction, int iteration, StrategyOutcome& outcome) {
+    DELASSUS_PETSC(VecScale(residual, -1.0));  // right-hand side −Φ
+    // Some factor packages (KLU) report a singular matrix as an error, not as a PC failure.
+    try {
+      DELASSUS_PETSC(KSPSolve(ksp_, residual, direction));
+    } catch (const Error& failure) {
+      outcome.reason = ConvergedReason::diverged_breakdown;
+      outcome.message =
+          "linear solve failed at iteration " + std::to_string(iteration) + ": " + failure.what();
+      return false;
+    }
+    DELASSUS_PETSC(VecScale(residual, -1.0));
+    KSPConvergedReason ksp_reason = KSP_CONVERGED_ITERATING;
+    DELASSUS_PETSC(KSPGetConvergedReason(ksp_, &ksp_reason));
+    if (ksp_reason >= 0) return true;
+    outcome.reason = ConvergedReason::diverged_breakdown;
+    outcome.message = "linear solve failed at iteration " + std::to_string(iteration) +
+                      ": KSP reason " + KSPConvergedReasons[ksp_reason];
+    if (ksp_reason == KSP_DIVERGED_PC_FAILED) {
+      PC pc = nullptr;
+      PCFailedReason pc_reason = PC_NOERROR;
+      DELASSUS_PETSC(KSPGetPC(ksp_, &pc));
+      DELASSUS_PETSC(PCGetFailedReason(pc, &pc_reason));
+      outcome.message += std::string(" (") + PCFailedReasons[pc_reason] + ")";
+    }
+    return false;
+  }
+
+  // The slope Φᵀ J d of θ along d; where d is no descent direction (an inexact KSP answer), d
+  // becomes −JᵀΦ, the steepest descent of θ, with slope −‖JᵀΦ‖².
+  double descent_slope(Vec residual, Vec direction, Vec work) const {
+    PetscScalar slope = 0.0;
+    DELASSUS_PETSC(MatMult(jacobian_->matrix(), direction, work));
+    DELASSUS_PETSC(VecDot(work, residual, &slope));
+    if (!(slope < 0.0)) {
+      DELASSUS_PETSC(MatMultTranspose(jacobian_->matrix(), residual, direction));
+      DELASSUS_PETSC(VecScale(direction, -1.0));
+      PetscReal norm = 0.0;
+      DELASSUS_PETSC(VecNorm(direction, NORM_2, &norm));
+      slope = -norm * norm;
+    }
+    return PetscRealPart(slope);
+  }
+
+  struct LineSearchResult {
+    bool accepted = false;
+    double step = 1.0;
+    double trial_merit = 0.0;
+  };
+
+  // trial = r + t d with t from the chosen rule against `reference` (θ(r), or the max of the
+  // recent merits for the non-monotone rule); `work` takes the trial residual.
+  template <int Dim>
+  LineSearchResult search_line(NewtonResidual<Dim>& residual_at, Vec impulse, Vec direction,
+                               Vec trial, Vec work, double merit, double reference,
+                               double slope) const {
+    const bool goldstein = line_search() == LineSearch::goldstein;
+    LineSearchResult result;
+    result.trial_merit = merit;
+    double low = 0.0, high = 1.0;
+    for (int reduction = 0; reduction <= max_line_search_steps_; ++reduction) {
+      DELASSUS_PETSC(VecWAXPY(trial, result.step, direction, impulse));
+      result.trial_merit = residual_at(trial, work);
+      const double step = result.step, trial_merit = result.trial_merit;
+      if (std::isfinite(trial_merit) && trial_merit <= reference + sufficient_ * step * slope) {
+        if (!goldstein || step == 1.0 ||
+            trial_merit >= merit + (1.0 - sufficient_) * step * slope) {
+          result.accepted = true;
+          return result;
+        }
+        low = step;  // Goldstein: too short a step, move up towards the last too-long one
+      } else {
+        high = step;
+      }
+      result.step = goldstein ? 0.5 * (low + high) : 0.5 * step;
+    }
+    return result;
   }
 
   std::string rho_kind_ = "diagonal";

@@ -32,17 +32,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace delassus {
 
 namespace {
-
-std::string format_value(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 
 // σ never falls below this fraction of σ₀: far below it W + σI is W to rounding.
 constexpr double kSmallestSigmaRatio = 1e-14;
@@ -118,25 +111,8 @@ class ProximalPointStrategy final : public SolverStrategy {
   StrategyOutcome solve(const ContactProblem& problem, Vec impulse,
                         SolveContext& context) override {
     sync_inner_prefix();
-    // The regularized problem: a private copy of W (shifted below) and a q to be rewritten.
-    OwnedMat shifted;
-    DELASSUS_PETSC(MatDuplicate(problem.delassus(), MAT_COPY_VALUES, shifted.receive()));
-    OwnedVec regularized_q = create_impulse_vector(problem);
-    const auto friction = problem.friction();
-    ContactProblem regularized(problem.dimension(), std::move(shifted), std::move(regularized_q),
-                               std::vector<double>(friction.begin(), friction.end()));
-    regularized.set_laws(problem.laws(),
-                         std::vector<int>(problem.law_index().begin(), problem.law_index().end()));
-
-    double sigma = sigma_;
-    if (sigma == 0.0) {
-      OwnedVec diagonal = create_impulse_vector(problem);
-      DELASSUS_PETSC(MatGetDiagonal(problem.delassus(), diagonal));
-      PetscScalar sum = 0.0;
-      DELASSUS_PETSC(VecSum(diagonal, &sum));
-      sigma = problem.size() > 0 ? std::abs(sum) / static_cast<double>(problem.size()) : 1.0;
-      if (!(sigma > 0.0) || !std::isfinite(sigma)) sigma = 1.0;
-    }
+    ContactProblem regularized = regularized_copy(problem);
+    double sigma = initial_sigma(problem);
     const double smallest_sigma = kSmallestSigmaRatio * sigma;
     const double largest_sigma = kLargestSigmaRatio * sigma;
     double applied_shift = 0.0;  // σ currently added to the copy's diagonal
@@ -150,33 +126,9 @@ class ProximalPointStrategy final : public SolverStrategy {
     int newton_steps = 0;
     std::string last_inner_message;
     while (error > context.tolerance()) {
-      if (!std::isfinite(error)) {
-        outcome.reason = ConvergedReason::diverged_nan;
-        outcome.message =
-            "NaN or Inf in the iterate after " + std::to_string(newton_steps) + " Newton steps";
+      if (outer_stop(error, newton_steps, sigma, largest_sigma, last_inner_message, context,
+                     outcome))
         break;
-      }
-      const int remaining = context.max_iterations() - newton_steps;
-      // Outer steps are bounded too: an inner solve may spend no Newton step at all.
-      if (remaining <= 0 || last_outer_steps_ >= context.max_iterations()) {
-        outcome.message = "no convergence in " + std::to_string(newton_steps) + " Newton steps (" +
-                          std::to_string(last_outer_steps_) + " outer steps, sigma " +
-                          format_value(sigma) + ")";
-        break;
-      }
-      if (context.out_of_time()) {
-        outcome.reason = ConvergedReason::diverged_max_time;
-        outcome.message =
-            "time budget spent after " + std::to_string(newton_steps) + " Newton steps";
-        break;
-      }
-      if (sigma > largest_sigma) {
-        outcome.reason = ConvergedReason::diverged_breakdown;
-        outcome.message = "inner Newton failed even with sigma " + format_value(sigma) + " after " +
-                          std::to_string(newton_steps) +
-                          " Newton steps; last inner failure: " + last_inner_message;
-        break;
-      }
       // u' = (W + σI) r + (q − σ r_k).
       DELASSUS_PETSC(MatShift(regularized.delassus(), sigma - applied_shift));
       applied_shift = sigma;
@@ -185,9 +137,10 @@ class ProximalPointStrategy final : public SolverStrategy {
       DELASSUS_PETSC(VecCopy(impulse, previous));
 
       const double inner_tolerance = inner_ratio_ * std::max(error, context.tolerance());
+      const int remaining = context.max_iterations() - newton_steps;
       SolveContext inner_context(
           [&](Vec r) { return common_error(regularized, r, inner_velocity).error; },
-          inner_tolerance, std::min(max_inner_iterations_, remaining), 1e300, nullptr);
+          inner_tolerance, std::min(max_inner_iterations_, remaining), no_time_budget, nullptr);
       const StrategyOutcome inner = inner_->solve(regularized, impulse, inner_context);
       newton_steps += inner.iterations;
       ++last_outer_steps_;
@@ -212,6 +165,66 @@ class ProximalPointStrategy final : public SolverStrategy {
   }
 
  private:
+  // The regularized problem: a private copy of W (shifted in solve) and a q to be rewritten,
+  // with the laws of `problem`.
+  static ContactProblem regularized_copy(const ContactProblem& problem) {
+    OwnedMat shifted;
+    DELASSUS_PETSC(MatDuplicate(problem.delassus(), MAT_COPY_VALUES, shifted.receive()));
+    OwnedVec regularized_q = create_impulse_vector(problem);
+    const auto friction = problem.friction();
+    ContactProblem regularized(problem.dimension(), std::move(shifted), std::move(regularized_q),
+                               std::vector<double>(friction.begin(), friction.end()));
+    regularized.set_laws(problem.laws(),
+                         std::vector<int>(problem.law_index().begin(), problem.law_index().end()));
+    return regularized;
+  }
+
+  // σ₀: -cs_prox_sigma, or with 0 the mean diagonal entry of W (1 if that is not positive).
+  double initial_sigma(const ContactProblem& problem) const {
+    if (sigma_ != 0.0) return sigma_;
+    OwnedVec diagonal = create_impulse_vector(problem);
+    DELASSUS_PETSC(MatGetDiagonal(problem.delassus(), diagonal));
+    PetscScalar sum = 0.0;
+    DELASSUS_PETSC(VecSum(diagonal, &sum));
+    double sigma = problem.size() > 0 ? std::abs(sum) / static_cast<double>(problem.size()) : 1.0;
+    if (!(sigma > 0.0) || !std::isfinite(sigma)) sigma = 1.0;
+    return sigma;
+  }
+
+  // Whether the outer loop stops before its next step (NaN, budgets, σ beyond its largest
+  // value); if so, the reason and message are in `outcome`.
+  bool outer_stop(double error, int newton_steps, double sigma, double largest_sigma,
+                  const std::string& last_inner_message, const SolveContext& context,
+                  StrategyOutcome& outcome) const {
+    if (!std::isfinite(error)) {
+      outcome.reason = ConvergedReason::diverged_nan;
+      outcome.message =
+          "NaN or Inf in the iterate after " + std::to_string(newton_steps) + " Newton steps";
+      return true;
+    }
+    const int remaining = context.max_iterations() - newton_steps;
+    // Outer steps are bounded too: an inner solve may spend no Newton step at all.
+    if (remaining <= 0 || last_outer_steps_ >= context.max_iterations()) {
+      outcome.message = "no convergence in " + std::to_string(newton_steps) + " Newton steps (" +
+                        std::to_string(last_outer_steps_) + " outer steps, sigma " +
+                        format_value(sigma) + ")";
+      return true;
+    }
+    if (context.out_of_time()) {
+      outcome.reason = ConvergedReason::diverged_max_time;
+      outcome.message = "time budget spent after " + std::to_string(newton_steps) + " Newton steps";
+      return true;
+    }
+    if (sigma > largest_sigma) {
+      outcome.reason = ConvergedReason::diverged_breakdown;
+      outcome.message = "inner Newton failed even with sigma " + format_value(sigma) + " after " +
+                        std::to_string(newton_steps) +
+                        " Newton steps; last inner failure: " + last_inner_message;
+      return true;
+    }
+    return false;
+  }
+
   // The inner Newton's options live under this strategy's: -cs_prox_nsn_….
   void sync_inner_prefix() const {
     inner_->set_options_prefix(options_prefix() + std::string(type()) + "_");
