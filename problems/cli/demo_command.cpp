@@ -77,6 +77,13 @@ double wall_load_ratio(const DiscPacking& packing, const std::vector<ContactKine
   return carried / (parameters.time_step * downward);
 }
 
+// Dense packings need 1e5-1e6 NSGS sweeps for 1e-8 (DESIGN.md): the demo asks for less and
+// bounds the time of each strategy, so that it stays short; -cs_tol, -cs_max_it and
+// -cs_max_time override.
+constexpr double kDemoTolerance = 1e-5;
+constexpr int kDemoMaxIterations = 1000000;
+constexpr double kDemoSecondsPerStrategy = 10.0;
+
 }  // namespace
 
 int run_demo_command() {
@@ -89,11 +96,9 @@ int run_demo_command() {
   for (const std::string& type : split_list(strategies)) {
     auto solver = std::make_unique<ContactSolver>();
     solver->set_type(type);
-    // Dense packings need 1e5-1e6 NSGS sweeps for 1e-8 (DESIGN.md): the demo asks for less
-    // and bounds the time, so the main job stays short; -cs_tol / -cs_max_time override.
-    solver->set_tolerance(1e-5);
-    solver->set_max_iterations(1000000);
-    solver->set_max_time(10.0);
+    solver->set_tolerance(kDemoTolerance);
+    solver->set_max_iterations(kDemoMaxIterations);
+    solver->set_max_time(kDemoSecondsPerStrategy);
     solver->set_from_options();
     solvers.push_back(std::move(solver));
   }
