@@ -31,3 +31,9 @@ add_dependencies(delassus_tests delassus)
 # reports it as skipped rather than passed.
 catch_discover_tests(delassus_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+# The house rule of the code folders: no function longer than 80 lines (tools/function_lengths.py
+# lists the longest; this test fails naming each one above the bound).
+add_test(NAME "functions of laws, solvers, assembly and problems are at most 80 lines"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/function_lengths.py --max 80
+                 laws solvers assembly problems
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
