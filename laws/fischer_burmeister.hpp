@@ -136,4 +136,20 @@ Vector<Dim> residual(const Vector<Dim>& r, const Vector<Dim>& u, double mu, Matr
   return phi;
 }
 
+// The same on a law's raw arrays (InteractionLaw::fischer_burmeister): φ into `phi`, A and B
+// row-major into `jacobian_impulse` and `jacobian_velocity`; every Signorini–Coulomb law on the
+// cone of R^Dim evaluates it this way.
+template <int Dim>
+void evaluate(const double* impulse, const double* velocity, double mu, double* phi,
+              double* jacobian_impulse, double* jacobian_velocity) {
+  using RowMajorMap = Eigen::Map<Eigen::Matrix<double, Dim, Dim, Eigen::RowMajor>>;
+  Matrix<Dim> a, b;
+  Eigen::Map<Vector<Dim>> phi_map(phi);
+  phi_map = residual<Dim>(Eigen::Map<const Vector<Dim>>(impulse),
+                          Eigen::Map<const Vector<Dim>>(velocity), mu, &a, &b);
+  RowMajorMap a_map(jacobian_impulse), b_map(jacobian_velocity);
+  a_map = a;
+  b_map = b;
+}
+
 }  // namespace delassus::fischer_burmeister

@@ -234,13 +234,8 @@ void SignoriniCoulomb2D::do_fischer_burmeister(const double* impulse, const doub
                                                double mu, double* residual,
                                                double* jacobian_impulse,
                                                double* jacobian_velocity) const {
-  Matrix a, b;
-  Eigen::Map<Vector> phi(residual);
-  phi = fischer_burmeister::residual<2>(Eigen::Map<const Vector>(impulse),
-                                        Eigen::Map<const Vector>(velocity), mu, &a, &b);
-  RowMajorMap jacobian_r(jacobian_impulse), jacobian_u(jacobian_velocity);
-  jacobian_r = a;
-  jacobian_u = b;
+  fischer_burmeister::evaluate<2>(impulse, velocity, mu, residual, jacobian_impulse,
+                                  jacobian_velocity);
 }
 
 // Registration (laws/law_registry.hpp). No fields: μ is the problem's, per contact.
