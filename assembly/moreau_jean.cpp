@@ -265,7 +265,8 @@ void MoreauJeanStepper::fill_problem_operators(StepRecord& record) {
 
 const PairBehaviour* MoreauJeanStepper::behaviour_of(const ContactKey& key) const {
   if (!options_.interactions) return nullptr;
-  return options_.interactions->get(phase_pair(key).first, phase_pair(key).second).behaviour.get();
+  const auto [phase_a, phase_b] = phase_pair(key);
+  return options_.interactions->get(phase_a, phase_b).behaviour.get();
 }
 
 std::pair<int, int> MoreauJeanStepper::phase_pair(const ContactKey& key) const {

@@ -48,12 +48,10 @@ PetscErrorCode read_stepping_and_files(const std::string& scene, SceneStepping* 
                         &stepping->time_step));
   PetscCall(real_option(PetscOptionsObject, "-theta", "theta of the Moreau-Jean theta-method",
                         &stepping->theta));
-  PetscBool matrix_free = stepping->matrix_free_delassus ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(PetscOptionsBool("-delassus_matrix_free",
-                             "W as a shell over H and M^-1, not assembled (for nsgs with "
-                             "-cs_nsgs_storage velocity, or eg)",
-                             "run", matrix_free, &matrix_free, nullptr));
-  stepping->matrix_free_delassus = matrix_free == PETSC_TRUE;
+  PetscCall(bool_option(PetscOptionsObject, "-delassus_matrix_free",
+                        "W as a shell over H and M^-1, not assembled (for nsgs with "
+                        "-cs_nsgs_storage velocity, or eg)",
+                        &stepping->matrix_free_delassus));
   PetscCall(read_run_files(PetscOptionsObject, scene, files));
   PetscOptionsEnd();
   PetscFunctionReturn(0);

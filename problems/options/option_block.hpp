@@ -28,6 +28,15 @@ inline PetscErrorCode int_option(PetscOptionItems* PetscOptionsObject, const cha
   PetscFunctionReturn(0);
 }
 
+inline PetscErrorCode bool_option(PetscOptionItems* PetscOptionsObject, const char* name,
+                                  const char* help, bool* value) {
+  PetscFunctionBeginUser;
+  PetscBool read = *value ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool(name, help, "run", read, &read, nullptr));
+  *value = read == PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 // A word-valued option (up to 63 characters); `value` keeps its default when the option is absent.
 inline PetscErrorCode string_option(PetscOptionItems* PetscOptionsObject, const char* name,
                                     const char* help, std::string* value) {

@@ -78,13 +78,11 @@ PetscErrorCode read_run_files(PetscOptionItems* PetscOptionsObject, const std::s
                         &files->checkpoint_seconds));
   PetscCall(path_option(PetscOptionsObject, "-restart",
                         "Continue the run from this checkpoint file", &files->restart));
-  PetscBool other_solver = PETSC_FALSE;
-  PetscCall(PetscOptionsBool("-restart_other_solver",
-                             "With -restart: the contact solver's -cs_* options may differ from "
-                             "the checkpoint's (the steps after it then differ from the "
-                             "uninterrupted run's)",
-                             "run", other_solver, &other_solver, nullptr));
-  files->restart_other_solver = other_solver == PETSC_TRUE;
+  PetscCall(bool_option(PetscOptionsObject, "-restart_other_solver",
+                        "With -restart: the contact solver's -cs_* options may differ from the "
+                        "checkpoint's (the steps after it then differ from the uninterrupted "
+                        "run's)",
+                        &files->restart_other_solver));
   PetscFunctionReturn(0);
 }
 

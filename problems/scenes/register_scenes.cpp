@@ -68,10 +68,8 @@ PetscErrorCode read_option(PetscOptionItems* PetscOptionsObject, const SceneOpti
   } else if (std::string* const* word = std::get_if<std::string*>(&option.value)) {
     PetscCall(string_option(PetscOptionsObject, name.c_str(), option.help, *word));
   } else {
-    bool* flag = std::get<bool*>(option.value);
-    PetscBool value = *flag ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool(name.c_str(), option.help, "run", value, &value, nullptr));
-    *flag = value == PETSC_TRUE;
+    PetscCall(
+        bool_option(PetscOptionsObject, name.c_str(), option.help, std::get<bool*>(option.value)));
   }
   PetscFunctionReturn(0);
 }
